@@ -211,8 +211,10 @@ void PoseRefiner::UpdateAppearance(const Frame& frame, const Rigid3d& cam_from_o
   const double radius_px = k.fx * model_->bounding_radius() / center_in_cam.z();
   const int length = std::clamp(static_cast<int>(0.3 * radius_px), 1, 12);
   const int gap = 2;
+  const Eigen::Vector3d camera_in_obj = cam_from_obj.Inverse().translation;
   std::vector<cv::Point> foreground, background;
   for (size_t i = 0; i < view.contour_points.size(); ++i) {
+    if (!view.IsSilhouetteFrom(i, camera_in_obj)) continue;
     const Eigen::Vector3d point_in_cam = cam_from_obj * view.contour_points[i];
     if (point_in_cam.z() <= 0.0) continue;
     const Eigen::Vector2d center = k.Project(point_in_cam);
@@ -280,7 +282,9 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     if (use_region) {
       const int scale = options_.region_scales[level];
       const double sigma = options_.region_sigmas[level];
+      const Eigen::Vector3d camera_in_obj = pose.Inverse().translation;
       for (size_t i = 0; i < view.contour_points.size(); ++i) {
+        if (!view.IsSilhouetteFrom(i, camera_in_obj)) continue;
         const Eigen::Vector3d point_in_cam = pose * view.contour_points[i];
         if (point_in_cam.z() <= 0.0) continue;
         const Eigen::Vector2d center = k.Project(point_in_cam);

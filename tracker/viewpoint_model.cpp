@@ -266,6 +266,14 @@ ViewpointModel ViewpointModel::Build(const Mesh& mesh, const ViewpointModelOptio
   const Renderer renderer(scene, renderer_options);
 
   const std::vector<MeshEdge> edges = MeshEdges(mesh);
+  std::vector<Eigen::Vector3d> triangle_normals(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const Eigen::Vector3d normal = (mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
+                                       .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+    const double norm = normal.norm();
+    triangle_normals[t] = norm > 0.0 ? Eigen::Vector3d(normal / norm) : Eigen::Vector3d::Zero();
+  }
   const SurfaceSamples samples = SampleSurface(mesh, options.surface_sample_count, options.seed);
   Rng rng(DeriveSeed(options.seed, 1));
   const std::vector<Eigen::Vector3d> directions = GeodesicSphere(options.n_divides);
@@ -303,14 +311,12 @@ ViewpointModel ViewpointModel::Build(const Mesh& mesh, const ViewpointModelOptio
     const Eigen::Vector3d camera_in_obj = -(obj_from_cam_rotation * cam_from_obj.translation);
     std::vector<char> facing(mesh.triangles.size());
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-      const Eigen::Vector3i& tri = mesh.triangles[t];
-      const Eigen::Vector3d normal = (mesh.vertices[tri[1]] - mesh.vertices[tri[0]])
-                                         .cross(mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
-      facing[t] = normal.dot(camera_in_obj - mesh.vertices[tri[0]]) > 0.0;
+      facing[t] = triangle_normals[t].dot(camera_in_obj - mesh.vertices[mesh.triangles[t][0]]) > 0.0;
     }
     struct Candidate {
       Eigen::Vector3d point_in_obj;
       Eigen::Vector2d normal;
+      Eigen::Vector3d front_normal, back_normal;  // zero on a smooth limb
     };
     std::vector<Candidate> contour;
     for (const MeshEdge& edge : edges) {
@@ -351,7 +357,14 @@ ViewpointModel ViewpointModel::Build(const Mesh& mesh, const ViewpointModelOptio
         // Only edges that run along the silhouette: their normal agrees with the mask's.
         const double agreement = perpendicular.dot(outward.normalized());
         if (std::abs(agreement) < 0.7) continue;
-        contour.push_back({a + f * (b - a), agreement > 0 ? perpendicular : Eigen::Vector2d(-perpendicular)});
+        Eigen::Vector3d front_normal = Eigen::Vector3d::Zero(), back_normal = Eigen::Vector3d::Zero();
+        if (!edge.smooth && edge.triangles[1] >= 0) {
+          const int front = facing[edge.triangles[0]] ? 0 : 1;
+          front_normal = triangle_normals[edge.triangles[front]];
+          back_normal = triangle_normals[edge.triangles[1 - front]];
+        }
+        contour.push_back({a + f * (b - a), agreement > 0 ? perpendicular : Eigen::Vector2d(-perpendicular),
+                           front_normal, back_normal});
       }
     }
     for (int index : ChooseIndices(static_cast<int>(contour.size()), options.n_contour_points, rng)) {
@@ -359,6 +372,8 @@ ViewpointModel ViewpointModel::Build(const Mesh& mesh, const ViewpointModelOptio
       view.contour_points.push_back(c.point_in_obj);
       view.contour_normals.push_back(obj_from_cam_rotation *
                                      Eigen::Vector3d(c.normal.x(), c.normal.y(), 0.0));
+      view.contour_front_normals.push_back(c.front_normal);
+      view.contour_back_normals.push_back(c.back_normal);
     }
 
     // Surface: samples that face the camera and are not hidden in the rendered depth.
@@ -400,6 +415,13 @@ int ViewpointModel::ClosestViewIndex(const Eigen::Vector3d& direction_in_obj) co
   return best;
 }
 
+bool ModelView::IsSilhouetteFrom(size_t i, const Eigen::Vector3d& camera_in_obj) const {
+  const Eigen::Vector3d to_camera = camera_in_obj - contour_points[i];
+  const Eigen::Vector3d& front = contour_front_normals[i];
+  if (front.isZero()) return true;
+  return front.dot(to_camera) > 0.0 && contour_back_normals[i].dot(to_camera) <= 0.0;
+}
+
 void ViewpointModel::Save(const std::filesystem::path& path) const {
   ByteWriter writer;
   for (char c : kMagic) writer.Put(c);
@@ -413,6 +435,8 @@ void ViewpointModel::Save(const std::filesystem::path& path) const {
     for (int i = 0; i < 3; ++i) writer.Put(view.direction_in_obj[i]);
     writer.PutVectors(view.contour_points);
     writer.PutVectors(view.contour_normals);
+    writer.PutVectors(view.contour_front_normals);
+    writer.PutVectors(view.contour_back_normals);
     writer.PutVectors(view.surface_points);
     writer.PutVectors(view.surface_normals);
   }
@@ -456,8 +480,12 @@ std::optional<ViewpointModel> ViewpointModel::Load(const std::filesystem::path& 
       if (!reader.Get(view.direction_in_obj[i])) return std::nullopt;
     }
     if (!reader.GetVectors(view.contour_points) || !reader.GetVectors(view.contour_normals) ||
+        !reader.GetVectors(view.contour_front_normals) ||
+        !reader.GetVectors(view.contour_back_normals) ||
         !reader.GetVectors(view.surface_points) || !reader.GetVectors(view.surface_normals) ||
         view.contour_points.size() != view.contour_normals.size() ||
+        view.contour_points.size() != view.contour_front_normals.size() ||
+        view.contour_points.size() != view.contour_back_normals.size() ||
         view.surface_points.size() != view.surface_normals.size()) {
       return std::nullopt;
     }

@@ -45,9 +45,22 @@ struct ModelView {
   /// direction pointing out of the silhouette (from object towards background).
   std::vector<Eigen::Vector3d> contour_points;
   std::vector<Eigen::Vector3d> contour_normals;
+  /// For a contour point on a sharp mesh edge, the unit normals of its triangle facing this
+  /// view's camera and of the one facing away (both zero on a smooth limb and on a mesh
+  /// boundary edge). They tell when the edge stops being a silhouette edge at another pose.
+  std::vector<Eigen::Vector3d> contour_front_normals;
+  std::vector<Eigen::Vector3d> contour_back_normals;
   /// Visible surface points with their outward unit surface normals.
   std::vector<Eigen::Vector3d> surface_points;
   std::vector<Eigen::Vector3d> surface_normals;
+
+  /// Whether contour point `i` still lies on a silhouette edge seen from `camera_in_obj`:
+  /// always true on a smooth limb (whose silhouette moves little with the view) and on a
+  /// boundary edge; on a sharp
+  /// edge, true while one triangle faces the camera and the other faces away. A face seen
+  /// nearly edge-on can face the other way at the pose being refined than at this view; its
+  /// edge is then inside the silhouette, and a contour line there would bias the pose.
+  bool IsSilhouetteFrom(size_t i, const Eigen::Vector3d& camera_in_obj) const;
 };
 
 /// A precomputed sparse viewpoint model of one mesh: the tracker looks up the view closest to
@@ -83,7 +96,7 @@ class ViewpointModel {
   double bounding_radius() const { return bounding_radius_; }
 
   /// Version of the file layout; bump it when the layout or the extraction changes.
-  static constexpr uint32_t kFormatVersion = 2;
+  static constexpr uint32_t kFormatVersion = 3;
 
  private:
   ViewpointModelOptions options_;

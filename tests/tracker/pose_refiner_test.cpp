@@ -99,25 +99,7 @@ TrialStats RunTrials(const TestAsset& asset, const SensorModel& sensor, double m
 
 // Acceptance (issue 6): at least 95% of 200 seeded trials (10 rendered poses x 20 perturbations
 // of up to 10 degrees and 2 cm) within 1 mm and 0.5 degrees on the perfect sensor, 5 mm and
-// 2 degrees on the tof sensor. CHECK_NOFAIL reports a miss of that target without failing the
-// suite; the CHECK below it guards the rate reached today (docs/tracker.md lists the gaps:
-// on the perfect sensor the cylinder reaches 185/200 and the textured box 180/200, all misses
-// from a few poses where a face seen at a grazing angle biases the region term by ~1 mm).
-struct Expectation {
-  const char* asset;
-  int perfect_minimum;
-  int tof_minimum;
-};
-constexpr Expectation kRegressionMinimum[] = {
-    {"box", 190, 190}, {"cylinder", 180, 190}, {"sphere", 190, 190}, {"textured_box", 175, 190}};
-
-int Minimum(const std::string& asset, bool tof) {
-  for (const Expectation& e : kRegressionMinimum) {
-    if (asset == e.asset) return tof ? e.tof_minimum : e.perfect_minimum;
-  }
-  return 190;
-}
-
+// 2 degrees on the tof sensor.
 TEST_CASE("PoseRefiner converges on perfect-sensor renders of every procedural asset",
           "[pose_refiner]") {
   SensorModel perfect;
@@ -126,8 +108,7 @@ TEST_CASE("PoseRefiner converges on perfect-sensor renders of every procedural a
     INFO(asset.name << ": " << stats.successes << " of " << stats.trials
                     << " within 1 mm and 0.5 deg, " << stats.converged << " flagged converged");
     CHECK(stats.trials == 200);
-    CHECK_NOFAIL(stats.successes >= 190);
-    CHECK(stats.successes >= Minimum(asset.name, false));
+    CHECK(stats.successes >= 190);
   }
 }
 
@@ -139,8 +120,7 @@ TEST_CASE("PoseRefiner converges on tof-sensor renders of every procedural asset
     INFO(asset.name << ": " << stats.successes << " of " << stats.trials
                     << " within 5 mm and 2 deg, " << stats.converged << " flagged converged");
     CHECK(stats.trials == 200);
-    CHECK_NOFAIL(stats.successes >= 190);
-    CHECK(stats.successes >= Minimum(asset.name, true));
+    CHECK(stats.successes >= 190);
   }
 }
 

@@ -56,6 +56,39 @@ TEST_CASE("Viewpoint model points lie on the mesh and face their view", "[viewpo
   }
 }
 
+TEST_CASE("A contour point stays a silhouette point only while its edge is one", "[viewpoint_model]") {
+  // A box's contour points are on sharp edges: seen from their own view, one triangle of the
+  // edge faces the camera and one faces away; seen from the opposite side, the facing one
+  // turns away and the edge is no silhouette edge any more. A sphere's limb is always kept.
+  const ViewpointModelOptions options = SmallOptions();
+  const ViewpointModel box = ViewpointModel::Build(MakeBox({0.1, 0.06, 0.04}), options);
+  int kept = 0, dropped = 0;
+  for (const ModelView& view : box.views()) {
+    const Eigen::Vector3d camera = box.center_in_obj() + options.sphere_radius * view.direction_in_obj;
+    const Eigen::Vector3d opposite = box.center_in_obj() - options.sphere_radius * view.direction_in_obj;
+    for (size_t i = 0; i < view.contour_points.size(); ++i) {
+      CHECK(view.contour_front_normals[i].norm() == Approx(1.0));
+      CHECK(view.contour_back_normals[i].norm() == Approx(1.0));
+      kept += view.IsSilhouetteFrom(i, camera);
+      dropped += !view.IsSilhouetteFrom(i, opposite);
+    }
+  }
+  const int total = [&] {
+    int n = 0;
+    for (const ModelView& view : box.views()) n += static_cast<int>(view.contour_points.size());
+    return n;
+  }();
+  CHECK(kept == total);
+  CHECK(dropped == total);
+
+  const ViewpointModel sphere = ViewpointModel::Build(MakeUvSphere(0.05, 32, 16), options);
+  for (const ModelView& view : sphere.views()) {
+    for (size_t i = 0; i < view.contour_points.size(); ++i) {
+      CHECK(view.IsSilhouetteFrom(i, sphere.center_in_obj() - view.direction_in_obj));
+    }
+  }
+}
+
 TEST_CASE("ClosestViewIndex finds the view of largest dot product", "[viewpoint_model]") {
   const ViewpointModel model = ViewpointModel::Build(MakeUvSphere(0.05, 16, 8), SmallOptions());
   Rng rng(3);
