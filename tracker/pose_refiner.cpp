@@ -8,6 +8,7 @@
 
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
+#include "tracker/refiner_residuals.h"
 
 namespace rrbench {
 namespace {
@@ -18,7 +19,6 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 /// A correspondence line of the region term: where the projected contour point should move.
@@ -38,25 +38,6 @@ struct DepthCorrespondence {
 };
 
 int RoundToPixel(double coordinate) { return static_cast<int>(std::floor(coordinate + 0.5)); }
-
-/// Image-plane derivative of the projection at a camera-frame point (2x3).
-Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Intrinsics& k, const Eigen::Vector3d& p) {
-  const double inv_z = 1.0 / p.z();
-  Eigen::Matrix<double, 2, 3> jacobian;
-  jacobian << k.fx * inv_z, 0.0, -k.fx * p.x() * inv_z * inv_z, 0.0, k.fy * inv_z,
-      -k.fy * p.y() * inv_z * inv_z;
-  return jacobian;
-}
-
-/// The pose after an object-frame step (rotation vector, translation): T * Exp(step).
-Rigid3d ApplyStep(const Rigid3d& cam_from_obj, const Vector6d& step) {
-  const Eigen::Vector3d omega = step.head<3>();
-  const double angle = omega.norm();
-  Eigen::Matrix3d delta = Eigen::Matrix3d::Identity();
-  if (angle > 1e-12) delta = AxisAngleRotation(omega / angle, angle);
-  return Rigid3d(cam_from_obj.rotation * delta,
-                 cam_from_obj.translation + cam_from_obj.rotation * step.tail<3>());
-}
 
 float ObservedDepth(const cv::Mat& depth, int x, int y) {
   if (depth.empty() || x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) return 0.0f;
@@ -414,14 +395,10 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
       weighted_square = weight_sum = 0.0;
       inliers = 0;
       for (const LineCorrespondence& line : lines) {
-        const Eigen::Vector3d point_in_cam = pose * line.point_in_obj;
-        if (point_in_cam.z() <= 0.0) continue;
-        const double residual =
-            line.normal_px.dot(k.Project(point_in_cam) - line.center_px) - line.target_px;
-        const Eigen::Vector3d a = ProjectionJacobian(k, point_in_cam).transpose() * line.normal_px;
-        const Eigen::Vector3d b = pose.rotation.transpose() * a;
+        if ((pose * line.point_in_obj).z() <= 0.0) continue;
         Vector6d jacobian;
-        jacobian << line.point_in_obj.cross(b), b;
+        const double residual = RegionResidual(k, pose, line.point_in_obj, line.center_px,
+                                               line.normal_px, line.target_px, &jacobian);
         const double weight = 1.0 / line.variance_px;
         region_hessian.noalias() += weight * jacobian * jacobian.transpose();
         gradient.noalias() += weight * residual * jacobian;
@@ -431,14 +408,13 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
       const Rigid3d obj_from_cam = pose.Inverse();
       double depth_weights = 0.0;
       for (const DepthCorrespondence& point : points) {
-        const Eigen::Vector3d observed_in_obj = obj_from_cam * point.observed_in_cam;
-        const double residual = point.normal_in_obj.dot(point.point_in_obj - observed_in_obj);
+        Vector6d jacobian;
+        const double residual = DepthResidual(obj_from_cam, point.point_in_obj, point.normal_in_obj,
+                                              point.observed_in_cam, &jacobian);
         if (std::abs(residual) >= tukey) continue;
         const double u = residual / tukey;
         const double robust = (1.0 - u * u) * (1.0 - u * u);
         const double weight = robust / (depth_sigma * depth_sigma);
-        Vector6d jacobian;
-        jacobian << observed_in_obj.cross(point.normal_in_obj), point.normal_in_obj;
         hessian.noalias() += weight * jacobian * jacobian.transpose();
         gradient.noalias() += weight * residual * jacobian;
         depth_weights += weight;
