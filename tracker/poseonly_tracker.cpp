@@ -37,19 +37,8 @@ PoseOnlyOptions PoseOnlyOptions::FromJson(const nlohmann::json& json, const std:
   reader.RejectUnknownKeys({"viewpoint_model", "refiner", "mask_renderer", "ranker", "update_appearance"});
   PoseOnlyOptions options;
   if (reader.Has("viewpoint_model")) {
-    const JsonReader model = reader["viewpoint_model"];
-    model.ExpectObject();
-    model.RejectUnknownKeys({"n_divides", "sphere_radius", "image_size", "n_contour_points",
-                             "n_surface_points", "surface_sample_count", "min_surface_cos", "seed"});
-    ViewpointModelOptions& o = options.viewpoint_model;
-    if (model.Has("n_divides")) o.n_divides = model["n_divides"].Int();
-    if (model.Has("sphere_radius")) o.sphere_radius = model["sphere_radius"].Number();
-    if (model.Has("image_size")) o.image_size = model["image_size"].Int();
-    if (model.Has("n_contour_points")) o.n_contour_points = model["n_contour_points"].Int();
-    if (model.Has("n_surface_points")) o.n_surface_points = model["n_surface_points"].Int();
-    if (model.Has("surface_sample_count")) o.surface_sample_count = model["surface_sample_count"].Int();
-    if (model.Has("min_surface_cos")) o.min_surface_cos = model["min_surface_cos"].Number();
-    if (model.Has("seed")) o.seed = model["seed"].UInt64();
+    options.viewpoint_model =
+        ViewpointModelOptions::FromJson(json.at("viewpoint_model"), source + ": viewpoint_model");
   }
   if (reader.Has("refiner")) {
     options.refiner = PoseRefinerOptions::FromJson(json.at("refiner"), source + ": refiner");

@@ -5,6 +5,7 @@
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
 #include "tracker/poseonly_tracker.h"
+#include "tracker/rrtrack_tracker.h"
 
 namespace rrbench {
 namespace {
@@ -23,7 +24,7 @@ nlohmann::json WithoutType(const nlohmann::json& config) {
 
 }  // namespace
 
-std::vector<std::string> TrackerFactory::KnownTypes() { return {"poseonly"}; }
+std::vector<std::string> TrackerFactory::KnownTypes() { return {"poseonly", "rrtrack"}; }
 
 TrackerFactory::TrackerFactory(const nlohmann::json& config, const std::string& source,
                                std::filesystem::path cache_dir)
@@ -34,6 +35,8 @@ TrackerFactory::TrackerFactory(const nlohmann::json& config, const std::string& 
   type_ = reader["type"].String();
   if (type_ == "poseonly") {
     resolved_ = PoseOnlyOptions::FromJson(WithoutType(config), source).ToJson();
+  } else if (type_ == "rrtrack") {
+    resolved_ = RRTrackOptions::FromJson(WithoutType(config), source).ToJson();
   } else {
     throw InputError(source, "type", "one of: " + JoinedTypes() + " (got \"" + type_ + "\")");
   }
@@ -41,7 +44,8 @@ TrackerFactory::TrackerFactory(const nlohmann::json& config, const std::string& 
 }
 
 std::shared_ptr<const ViewpointModel> TrackerFactory::ViewpointModelFor(const ObjectModel& object) const {
-  const ViewpointModelOptions options = PoseOnlyOptions::FromJson(WithoutType(resolved_), "resolved").viewpoint_model;
+  const ViewpointModelOptions options =
+      ViewpointModelOptions::FromJson(resolved_.at("viewpoint_model"), "resolved: viewpoint_model");
   char hash[17];
   std::snprintf(hash, sizeof(hash), "%016llx", static_cast<unsigned long long>(MeshHash(object.mesh)));
   const std::string key = object.name + "_" + hash;
@@ -64,7 +68,33 @@ std::unique_ptr<Tracker> TrackerFactory::Make(const ObjectModel& object, const T
     const PoseOnlyOptions options = PoseOnlyOptions::FromJson(WithoutType(resolved_), "resolved");
     return std::make_unique<PoseOnlyTracker>(object, init, options, ViewpointModelFor(object));
   }
+  if (type_ == "rrtrack") {
+    const RRTrackOptions options = RRTrackOptions::FromJson(WithoutType(resolved_), "resolved");
+    std::shared_ptr<const TemplateBank> bank;
+    if (options.use_recovery) bank = OfflineBankFor(object, init.frame.intrinsics);
+    return std::make_unique<RRTrackTracker>(object, init, options, ViewpointModelFor(object), bank);
+  }
   throw InputError("", "type", "one of: " + JoinedTypes());
+}
+
+std::shared_ptr<const TemplateBank> TrackerFactory::OfflineBankFor(const ObjectModel& object,
+                                                                    const Intrinsics& intrinsics) const {
+  const TemplateBankOptions options =
+      TemplateBankOptions::FromJson(resolved_.at("template_bank"), "resolved: template_bank");
+  char key[64];
+  std::snprintf(key, sizeof(key), "_%016llx_%.3f", static_cast<unsigned long long>(MeshHash(object.mesh)),
+                intrinsics.fx);
+  const std::string name = object.name + key;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto found = banks_.find(name);
+    if (found != banks_.end()) return found->second;
+  }
+  // Built outside the lock (parallel episodes of other objects go on); a race builds twice and
+  // keeps the first, which is the same bank.
+  auto bank = std::make_shared<const TemplateBank>(TemplateBank::BuildOffline(object.mesh, intrinsics, options));
+  std::lock_guard<std::mutex> lock(mutex_);
+  return banks_.emplace(name, std::move(bank)).first->second;
 }
 
 }  // namespace rrbench

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tracker/template_bank.h"
 #include "tracker/tracker.h"
 #include "tracker/viewpoint_model.h"
 
@@ -23,7 +24,7 @@ class TrackerFactory {
   TrackerFactory(const nlohmann::json& config, const std::string& source,
                  std::filesystem::path cache_dir = {});
 
-  /// "poseonly", ...
+  /// "poseonly", "rrtrack"
   static std::vector<std::string> KnownTypes();
 
   const std::string& type() const { return type_; }
@@ -34,6 +35,10 @@ class TrackerFactory {
   /// loaded from or written to `cache_dir`/<name>_<hash>.vpm when cache_dir is set.
   std::shared_ptr<const ViewpointModel> ViewpointModelFor(const ObjectModel& object) const;
 
+  /// RRTrack's offline template bank of `object` for a camera of focal length `intrinsics.fx`:
+  /// memoised by object name, mesh hash and focal length (built once, shared by episodes).
+  std::shared_ptr<const TemplateBank> OfflineBankFor(const ObjectModel& object,
+                                                     const Intrinsics& intrinsics) const;
   /// A tracker initialised with `init` (the only ground truth it receives).
   std::unique_ptr<Tracker> Make(const ObjectModel& object, const TrackerInit& init) const;
 
@@ -43,6 +48,7 @@ class TrackerFactory {
   std::filesystem::path cache_dir_;
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<const ViewpointModel>> models_;
+  mutable std::map<std::string, std::shared_ptr<const TemplateBank>> banks_;
 };
 
 }  // namespace rrbench

@@ -12,6 +12,7 @@
 #include "dataset/atomic_file.h"
 #include "dataset/embree_scene.h"
 #include "dataset/input_error.h"
+#include "dataset/json_io.h"
 #include "dataset/random.h"
 #include "dataset/renderer.h"
 #include "dataset/surface_sampling.h"
@@ -166,6 +167,25 @@ void ViewpointModelOptions::Check(const std::string& source) const {
   if (!(min_surface_cos >= 0.0 && min_surface_cos < 1.0)) {
     throw InputError(source, "min_surface_cos", "expected a number in [0, 1)");
   }
+}
+
+ViewpointModelOptions ViewpointModelOptions::FromJson(const nlohmann::json& json,
+                                                    const std::string& source) {
+  const JsonReader reader(json, source);
+  reader.ExpectObject();
+  reader.RejectUnknownKeys({"n_divides", "sphere_radius", "image_size", "n_contour_points",
+                            "n_surface_points", "surface_sample_count", "min_surface_cos", "seed"});
+  ViewpointModelOptions o;
+  if (reader.Has("n_divides")) o.n_divides = reader["n_divides"].Int();
+  if (reader.Has("sphere_radius")) o.sphere_radius = reader["sphere_radius"].Number();
+  if (reader.Has("image_size")) o.image_size = reader["image_size"].Int();
+  if (reader.Has("n_contour_points")) o.n_contour_points = reader["n_contour_points"].Int();
+  if (reader.Has("n_surface_points")) o.n_surface_points = reader["n_surface_points"].Int();
+  if (reader.Has("surface_sample_count")) o.surface_sample_count = reader["surface_sample_count"].Int();
+  if (reader.Has("min_surface_cos")) o.min_surface_cos = reader["min_surface_cos"].Number();
+  if (reader.Has("seed")) o.seed = reader["seed"].UInt64();
+  o.Check(source);
+  return o;
 }
 
 nlohmann::json ViewpointModelOptions::ToJson() const {

@@ -36,6 +36,8 @@ struct ViewpointModelOptions {
   /// Throws InputError naming `source` for a parameter out of range.
   void Check(const std::string& source = "viewpoint_model") const;
   nlohmann::json ToJson() const;
+  /// Reads the keys present in `json` over the defaults; rejects unknown keys.
+  static ViewpointModelOptions FromJson(const nlohmann::json& json, const std::string& source);
 };
 
 /// One view of the sparse model, in the object frame (metres).
