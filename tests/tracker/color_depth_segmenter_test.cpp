@@ -1,0 +1,337 @@
+#include "tracker/color_depth_segmenter.h"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "dataset/input_error.h"
+#include "dataset/random.h"
+#include "tracker/synthetic_scene.h"
+
+namespace rrbench {
+namespace {
+
+using testing::TestAsset;
+using testing::TestScene;
+using testing::TestView;
+
+constexpr double kDegree = M_PI / 180.0;
+
+/// The camera's direction seen from the object: the camera centre in the object frame, unit.
+Eigen::Vector3d ViewInObj(const Rigid3d& cam_from_obj) {
+  return (-(cam_from_obj.rotation.transpose() * cam_from_obj.translation)).normalized();
+}
+
+double Iou(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat both, either;
+  cv::bitwise_and(a != 0, b != 0, both);
+  cv::bitwise_or(a != 0, b != 0, either);
+  const int union_area = cv::countNonZero(either);
+  return union_area > 0 ? double(cv::countNonZero(both)) / union_area : 0.0;
+}
+
+/// `pose` off by exactly `angle` radians about a random axis through the object origin and
+/// `translation` metres in a random direction.
+Rigid3d Offset(const Rigid3d& pose, double angle, double translation, Rng& rng) {
+  return Rigid3d(pose.rotation * AxisAngleRotation(rng.UnitVector(), angle),
+                 pose.translation + translation * rng.UnitVector());
+}
+
+SensorModel Tof() {
+  SensorModel sensor;
+  sensor.kind = SensorModel::Kind::kTof;
+  return sensor;
+}
+
+/// An asset, its scene and a mask renderer, and a segmenter started on a first frame.
+struct Setup {
+  explicit Setup(const TestAsset& a, const Intrinsics& k = testing::TestIntrinsics())
+      : asset(a), scene(asset), renderer(asset.mesh), camera(k) {}
+  ColorDepthSegmenter Start(const Rigid3d& pose, uint64_t seed,
+                            const ColorDepthSegmenterOptions& options = {}) {
+    first = scene.Render(pose, camera, Tof(), seed);
+    return ColorDepthSegmenter(first.frame, first.visible_mask, ViewInObj(pose), asset.info.diameter, options);
+  }
+  TestAsset asset;
+  TestScene scene;
+  MaskRenderer renderer;
+  Intrinsics camera;
+  TestView first;
+};
+
+TEST_CASE("ColorDepthSegmenter propagates the visible mask from a true or slightly wrong prediction",
+          "[color_depth_segmenter]") {
+  Rng rng(11);
+  for (const TestAsset& asset : testing::ProceduralAssets()) {
+    Setup setup(asset);
+    for (int trial = 0; trial < 3; ++trial) {
+      const Rigid3d start = testing::RandomTestPose(rng);
+      ColorDepthSegmenter segmenter = setup.Start(start, 100 + trial);
+      const Rigid3d truth = testing::Perturb(start, 10 * kDegree, 0.02, rng);
+      const TestView view = setup.scene.Render(truth, setup.camera, Tof(), 200 + trial);
+      const Rigid3d wrong = Offset(truth, 5 * kDegree, 0.01, rng);
+      const double margin = 16.0;
+
+      const Segmentation exact = segmenter.Propagate(view.frame, setup.renderer.Render(truth, setup.camera),
+                                                     ViewInObj(truth), margin);
+      const Segmentation off = segmenter.Propagate(view.frame, setup.renderer.Render(wrong, setup.camera),
+                                                   ViewInObj(wrong), margin);
+      INFO(asset.name << " trial " << trial);
+      CHECK(Iou(exact.mask, view.visible_mask) > 0.85);
+      CHECK(Iou(off.mask, view.visible_mask) > 0.7);
+      // The reported area and region describe the mask.
+      CHECK(exact.area == cv::countNonZero(exact.mask));
+      CHECK(exact.mask.size() == view.frame.rgb.size());
+      CHECK(cv::countNonZero(exact.mask(exact.roi)) == exact.area);
+      CHECK(exact.likelihood > 0.0);
+    }
+  }
+}
+
+TEST_CASE("ColorDepthSegmenter excludes an occluder nearer than the predicted surface",
+          "[color_depth_segmenter]") {
+  Setup setup(testing::ProceduralAssets()[0]);
+  Rng rng(3);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  ColorDepthSegmenter segmenter = setup.Start(pose, 1);
+  const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 2);
+  const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
+
+  // A patch over the left third of the object, painted in the object's own mean colour, so that
+  // only depth can tell it apart; placed 10 cm in front of the object.
+  const cv::Rect box = cv::boundingRect(view.visible_mask);
+  const cv::Rect patch(box.x - 4, box.y - 4, box.width / 3 + 4, box.height + 8);
+  const cv::Scalar object_colour = cv::mean(view.frame.rgb, view.visible_mask);
+  const float object_depth = static_cast<float>(cv::mean(view.frame.depth, view.visible_mask)[0]);
+  cv::Mat patch_mask = cv::Mat::zeros(view.visible_mask.size(), CV_8U);
+  patch_mask(patch).setTo(255);
+  cv::Mat visible_patch;
+  cv::bitwise_and(patch_mask, view.visible_mask, visible_patch);
+  REQUIRE(cv::countNonZero(visible_patch) > 200);
+
+  Frame painted = view.frame;
+  painted.rgb = view.frame.rgb.clone();
+  painted.rgb(patch).setTo(object_colour);
+  Frame occluded = painted;
+  occluded.depth = view.frame.depth.clone();
+  occluded.depth(patch).setTo(object_depth - 0.10f);
+
+  const Segmentation with_occluder = segmenter.Propagate(occluded, predicted, ViewInObj(pose), 16.0);
+  cv::Mat in_patch;
+  cv::bitwise_and(with_occluder.mask, patch_mask, in_patch);
+  CHECK(cv::countNonZero(in_patch) < 0.03 * cv::countNonZero(visible_patch));
+  cv::Mat unoccluded;
+  cv::bitwise_and(view.visible_mask, ~patch_mask, unoccluded);
+  CHECK(Iou(with_occluder.mask, unoccluded) > 0.8);
+
+  // Control: the same paint at the object's depth is target-like and kept, so it is the depth
+  // test that excludes the occluder.
+  const Segmentation without_occluder = segmenter.Propagate(painted, predicted, ViewInObj(pose), 16.0);
+  cv::Mat kept;
+  cv::bitwise_and(without_occluder.mask, visible_patch, kept);
+  CHECK(cv::countNonZero(kept) > 0.8 * cv::countNonZero(visible_patch));
+}
+
+TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target looks like the background",
+          "[color_depth_segmenter]") {
+  TestAsset camouflaged = testing::ProceduralAssets()[0];
+  camouflaged.name = "grey box";
+  camouflaged.material = Material{};
+  camouflaged.material.albedo = {0.5, 0.5, 0.48};
+  camouflaged.material.procedural.kind = ProceduralTexture::Kind::kStripes;
+  camouflaged.material.procedural.color_a = {0.55, 0.55, 0.52};
+  camouflaged.material.procedural.color_b = {0.42, 0.42, 0.4};
+  camouflaged.material.procedural.period = 0.08;
+  Setup clean_setup(testing::ProceduralAssets()[0]);
+  Setup camouflaged_setup(camouflaged);
+  Rng rng(21);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Rigid3d pose = testing::RandomTestPose(rng);
+    const Rigid3d next = testing::Perturb(pose, 5 * kDegree, 0.01, rng);
+    double entropy[2];
+    Setup* setups[2] = {&clean_setup, &camouflaged_setup};
+    for (int k = 0; k < 2; ++k) {
+      ColorDepthSegmenter segmenter = setups[k]->Start(pose, 30 + trial);
+      const TestView view = setups[k]->scene.Render(next, setups[k]->camera, Tof(), 40 + trial);
+      const Segmentation s = segmenter.Propagate(view.frame, setups[k]->renderer.Render(next, setups[k]->camera),
+                                                 ViewInObj(next), 16.0);
+      REQUIRE_FALSE(s.empty());
+      CHECK(s.entropy >= 0.0);
+      CHECK(s.entropy <= 1.0);
+      entropy[k] = s.entropy;
+    }
+    INFO("trial " << trial << " clean H " << entropy[0] << " camouflaged H " << entropy[1]);
+    CHECK(entropy[0] + 0.2 < entropy[1]);
+  }
+}
+
+TEST_CASE("ColorDepthSegmenter gives an empty mask for an empty prediction", "[color_depth_segmenter]") {
+  Setup setup(testing::ProceduralAssets()[1]);
+  Rng rng(8);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  ColorDepthSegmenter segmenter = setup.Start(pose, 5);
+  const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 6);
+  const MaskRender behind = setup.renderer.Render(Rigid3d(pose.rotation, {0, 0, -0.5}), setup.camera);
+  REQUIRE(behind.empty());
+  for (const MaskRender& predicted : {behind, MaskRender{}}) {
+    const Segmentation s = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), 16.0);
+    CHECK(s.empty());
+    CHECK(s.area == 0);
+    CHECK(s.entropy == 1.0);
+    CHECK(s.mask.size() == view.frame.rgb.size());
+    CHECK(cv::countNonZero(s.mask) == 0);
+  }
+  // Control: the true prediction of the same frame is not empty.
+  CHECK_FALSE(segmenter.Propagate(view.frame, setup.renderer.Render(pose, setup.camera), ViewInObj(pose), 16.0).empty());
+}
+
+TEST_CASE("ColorDepthSegmenter's Search finds the target far from the last prediction", "[color_depth_segmenter]") {
+  Rng rng(17);
+  for (const TestAsset& asset : testing::ProceduralAssets()) {
+    Setup setup(asset);
+    const Eigen::Matrix3d rotation = rng.UniformRotation();
+    const Rigid3d start(rotation, {-0.12, -0.03, 0.7});
+    ColorDepthSegmenter segmenter = setup.Start(start, 50);
+    const Rigid3d moved(rotation * AxisAngleRotation(rng.UnitVector(), 20 * kDegree), {0.12, 0.04, 0.7});
+    const TestView view = setup.scene.Render(moved, setup.camera, Tof(), 51);
+    INFO(asset.name);
+    // The old prediction no longer finds it ...
+    const Segmentation stale = segmenter.Propagate(view.frame, setup.renderer.Render(start, setup.camera),
+                                                   ViewInObj(start), 16.0);
+    CHECK(Iou(stale.mask, view.visible_mask) < 0.1);
+    // ... the whole-frame search does.
+    const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
+    REQUIRE_FALSE(candidates.empty());
+    CHECK(candidates.size() <= 3);
+    CHECK(Iou(candidates[0].mask, view.visible_mask) > 0.5);
+    for (size_t i = 1; i < candidates.size(); ++i) CHECK(candidates[i].likelihood <= candidates[i - 1].likelihood);
+    for (const Segmentation& c : candidates) {
+      CHECK(c.area == cv::countNonZero(c.mask));
+      CHECK(c.entropy >= 0.0);
+      CHECK(c.entropy <= 1.0);
+    }
+    // Nothing target-like when the target is out of view.
+    const TestView gone = setup.scene.Render(Rigid3d(rotation, {3.0, 0.0, 0.7}), setup.camera, Tof(), 52);
+    CHECK(segmenter.Search(gone.frame, 3).empty());
+    CHECK(segmenter.Search(view.frame, 0).empty());
+  }
+}
+
+TEST_CASE("ColorDepthSegmenter's long-term memory merges near views and evicts beyond its size",
+          "[color_depth_segmenter]") {
+  Setup setup(testing::ProceduralAssets()[0]);
+  Rng rng(4);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  ColorDepthSegmenterOptions options;
+  options.max_keyframes = 4;
+  ColorDepthSegmenter segmenter = setup.Start(pose, 9, options);
+  REQUIRE(segmenter.keyframe_count() == 1);
+  const Eigen::Vector3d view = ViewInObj(pose);
+  const Eigen::Vector3d axis = view.unitOrthogonal();
+  auto turned = [&](double angle) { return Eigen::Vector3d(AxisAngleRotation(axis, angle) * view); };
+  segmenter.WriteLongTerm(setup.first.frame, setup.first.visible_mask, turned(10 * kDegree));
+  CHECK(segmenter.keyframe_count() == 1);  // within 20 deg: merged
+  segmenter.WriteLongTerm(setup.first.frame, setup.first.visible_mask, turned(40 * kDegree));
+  CHECK(segmenter.keyframe_count() == 2);  // beyond: inserted
+  for (int i = 0; i < 6; ++i) {
+    segmenter.WriteLongTerm(setup.first.frame, setup.first.visible_mask, turned((80 + 40 * i) * kDegree));
+  }
+  CHECK(segmenter.keyframe_count() == 4);
+  // An empty mask writes nothing.
+  segmenter.WriteLongTerm(setup.first.frame, cv::Mat::zeros(setup.first.visible_mask.size(), CV_8U),
+                          turned(-90 * kDegree));
+  CHECK(segmenter.keyframe_count() == 4);
+}
+
+TEST_CASE("ColorDepthSegmenter's short-term memory learns a changed appearance", "[color_depth_segmenter]") {
+  // The first frame shows a red box; then the target turns green (the cylinder's colour). Without
+  // writes the green target is background-coloured; after a few short-term writes of its
+  // verified mask it is target-coloured again.
+  const std::vector<TestAsset> assets = testing::ProceduralAssets();
+  TestAsset green = assets[0];
+  green.material = assets[1].material;
+  Setup red_setup(assets[0]), green_setup(green);
+  Rng rng(13);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  ColorDepthSegmenter segmenter = red_setup.Start(pose, 60);
+  const TestView view = green_setup.scene.Render(pose, green_setup.camera, Tof(), 61);
+  const MaskRender predicted = green_setup.renderer.Render(pose, green_setup.camera);
+  const Segmentation before = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), 16.0);
+  Segmentation truth;
+  truth.mask = view.visible_mask.clone();
+  truth.area = cv::countNonZero(truth.mask);
+  for (int i = 0; i < 5; ++i) segmenter.WriteShortTerm(view.frame, truth);
+  const Segmentation after = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), 16.0);
+  INFO("likelihood before " << before.likelihood << " after " << after.likelihood);
+  CHECK(before.likelihood < 0.0);
+  CHECK(after.likelihood > 1.0);
+  CHECK(after.entropy < before.entropy);
+}
+
+TEST_CASE("ColorDepthSegmenterOptions reject unknown keys and bad values", "[color_depth_segmenter]") {
+  const ColorDepthSegmenterOptions defaults;
+  REQUIRE_NOTHROW(defaults.Check());
+  const ColorDepthSegmenterOptions round_trip = ColorDepthSegmenterOptions::FromJson(defaults.ToJson(), "test");
+  CHECK(round_trip.ToJson() == defaults.ToJson());
+  const ColorDepthSegmenterOptions changed =
+      ColorDepthSegmenterOptions::FromJson({{"short_term_rate", 0.3}, {"max_keyframes", 8}}, "test");
+  CHECK(changed.short_term_rate == 0.3);
+  CHECK(changed.max_keyframes == 8);
+
+  auto message = [](const nlohmann::json& json) -> std::string {
+    try {
+      ColorDepthSegmenterOptions::FromJson(json, "segmenter.json");
+    } catch (const InputError& error) {
+      return error.what();
+    }
+    return "";
+  };
+  CHECK_THAT(message({{"short_term_rat", 0.2}}), Catch::Contains("short_term_rat"));
+  CHECK_THAT(message({{"short_term_rate", 1.5}}), Catch::Contains("short_term_rate"));
+  CHECK_THAT(message({{"min_scale", 0.5}, {"max_scale", 0.25}}), Catch::Contains("max_scale"));
+  CHECK_THAT(message({{"bins_per_channel", 12}}), Catch::Contains("bins_per_channel"));
+  CHECK_THAT(message({{"shape_amplitude", 0.5}}), Catch::Contains("shape_amplitude"));
+  CHECK_THAT(message({{"max_keyframes", 0}}), Catch::Contains("max_keyframes"));
+  CHECK_THAT(message({{"occluder_margin", "3 cm"}}), Catch::Contains("occluder_margin"));
+  CHECK_THAT(message(nlohmann::json::array()), Catch::Contains("segmenter.json"));
+
+  Setup setup(testing::ProceduralAssets()[0]);
+  Rng rng(1);
+  ColorDepthSegmenterOptions bad;
+  bad.search_max_area_ratio = 0.1;
+  CHECK_THROWS_AS(setup.Start(testing::RandomTestPose(rng), 1, bad), InputError);
+}
+
+// Not a test: the Propagate timing on a 640x480 frame with a ~100 px object. Run with
+//   build/tests/rrbench_tracker_tests "[color_depth_segmenter_benchmark]"
+TEST_CASE("ColorDepthSegmenter Propagate timing", "[.][color_depth_segmenter_benchmark]") {
+  const TestAsset asset = testing::ProceduralAssets()[0];
+  Setup setup(asset, testing::TestIntrinsics(640, 480, 520.0));
+  Rng rng(2);
+  const Rigid3d pose(rng.UniformRotation(), {0.0, 0.0, 0.55});
+  ColorDepthSegmenter segmenter = setup.Start(pose, 1);
+  const Rigid3d next = testing::Perturb(pose, 5 * kDegree, 0.01, rng);
+  const TestView view = setup.scene.Render(next, setup.camera, Tof(), 2);
+  const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
+  const cv::Rect box = cv::boundingRect(view.visible_mask);
+  std::vector<double> milliseconds;
+  double iou = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const Segmentation s = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), 0.25 * std::max(box.width, box.height));
+    milliseconds.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    iou = Iou(s.mask, view.visible_mask);
+  }
+  std::sort(milliseconds.begin(), milliseconds.end());
+  std::printf("Propagate 640x480, object %dx%d px: median %.3f ms, p10 %.3f, p90 %.3f (IoU %.3f)\n", box.width,
+              box.height, milliseconds[milliseconds.size() / 2], milliseconds[milliseconds.size() / 10],
+              milliseconds[milliseconds.size() * 9 / 10], iou);
+  CHECK(iou > 0.7);
+}
+
+}  // namespace
+}  // namespace rrbench
