@@ -145,7 +145,8 @@ ColorDepthSegmenterOptions ColorDepthSegmenterOptions::FromJson(const nlohmann::
   const JsonReader reader(json, source);
   reader.ExpectObject();
   std::vector<std::string> known;
-  for (const auto& item : options.ToJson().items()) known.push_back(item.key());
+  const nlohmann::json defaults = options.ToJson();  // items() must not outlive it
+  for (const auto& item : defaults.items()) known.push_back(item.key());
   reader.RejectUnknownKeys(known);
   auto number = [&](const char* key, double& value) {
     if (reader.Has(key)) value = reader[key].Number();
@@ -448,7 +449,6 @@ Segmentation ColorDepthSegmenter::Propagate(const Frame& frame, const MaskRender
       ++kept;
     }
   }
-  UpdateGlobalBackground(frame.rgb, window, options_.global_background_rate);
   if (kept == 0) return result;
   UpsampleInto(foreground, window, scale, result.mask);
   result.area = cv::countNonZero(result.mask(window));
@@ -493,7 +493,7 @@ std::vector<Segmentation> ColorDepthSegmenter::Search(const Frame& frame, int ma
     for (int i = 0; i < grid_width; ++i) {
       lo[i] = log_odds_of_bin[short_term_.Bin(rgb[frame_x[i]])];
       z[i] = d ? d[frame_x[i]] : 0.0f;
-      fg[i] = lo[i] > 0.0f ? 255 : 0;
+      fg[i] = lo[i] >= 0.0f ? 255 : 0;
     }
   }
   // Closing joins the patches of a multi-coloured target before labelling.
@@ -509,9 +509,19 @@ std::vector<Segmentation> ColorDepthSegmenter::Search(const Frame& frame, int ma
   std::vector<Blob> blobs;
   const double focal = 0.5 * (frame.intrinsics.fx + frame.intrinsics.fy);
   std::vector<float> depths;
+  // Hysteresis: colours no memory has seen are neutral (log odds 0), e.g. a face first seen now;
+  // they join a blob only when it holds target-coloured pixels.
+  std::vector<uchar> target_coloured(label_count, 0);
+  for (int j = 0; j < grid_height; ++j) {
+    const int* l = labels.ptr<int>(j);
+    const float* lo = log_odds.ptr<float>(j);
+    for (int i = 0; i < grid_width; ++i) {
+      if (lo[i] > 0.0f) target_coloured[l[i]] = 1;
+    }
+  }
   for (int label = 1; label < label_count; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
-    if (area < options_.search_min_blob_px) continue;
+    if (area < options_.search_min_blob_px || !target_coloured[label]) continue;
     const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
                        stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
     depths.clear();
@@ -575,6 +585,9 @@ void ColorDepthSegmenter::WriteShortTerm(const Frame& frame, const Segmentation&
     }
   }
   short_term_.Update(frame.rgb, foreground, background, options_.short_term_rate);
+  // Only a verified observation says where the target is not; learning the background from an
+  // unverified Propagate would teach it the target's colours whenever the track is lost.
+  UpdateGlobalBackground(frame.rgb, ring, options_.global_background_rate);
   ++memory_version_;
 }
 

@@ -41,7 +41,7 @@ struct ColorDepthSegmenterOptions {
   int max_keyframes = 32;          ///< long-term memory size (least recently used evicted)
   double keyframe_merge_angle = 0.349065850398866;  ///< 20 deg: merge a write into a keyframe this near
   double keyframe_merge_rate = 0.5;                 ///< EMA rate of a merge
-  double global_background_rate = 0.05;  ///< EMA rate of the whole-frame background per Propagate
+  double global_background_rate = 0.05;  ///< EMA rate of Search's whole-frame background per WriteShortTerm
   // Search.
   double search_scale = 0.25;          ///< grid resolution of the whole-frame search
   double search_min_area_ratio = 0.2;  ///< blob area / expected projected area, lower bound
@@ -79,8 +79,7 @@ class ColorDepthSegmenter : public Segmenter {
                       const Eigen::Vector3d& view_in_obj, double diameter,
                       const ColorDepthSegmenterOptions& options = {});
 
-  /// See Segmenter::Propagate. Also blends the frame outside the search window into the
-  /// global background used by Search (not target memory, so not gated).
+  /// See Segmenter::Propagate. Changes no memory but the recency of the keyframe it reads.
   Segmentation Propagate(const Frame& frame, const MaskRender& predicted,
                          const Eigen::Vector3d& predicted_view_in_obj,
                          double search_margin_px) override;
@@ -89,7 +88,8 @@ class ColorDepthSegmenter : public Segmenter {
   /// one; blobs of plausible size at their median depth, ordered by `likelihood`.
   std::vector<Segmentation> Search(const Frame& frame, int max_candidates) override;
   /// See Segmenter::WriteShortTerm: EMA (short_term_rate) of the foreground from the mask and of
-  /// the background from a ring around its bounding box. An empty mask writes nothing.
+  /// the background from a ring around its bounding box; the frame outside that ring is blended
+  /// (global_background_rate) into Search's global background. An empty mask writes nothing.
   void WriteShortTerm(const Frame& frame, const Segmentation& observed) override;
   /// See Segmenter::WriteLongTerm: merged into the nearest keyframe within
   /// keyframe_merge_angle, else inserted (evicting the least recently used beyond

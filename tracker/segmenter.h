@@ -18,7 +18,7 @@ struct Segmentation {
   cv::Mat mask;          ///< CV_8U, frame size, 255 where the target is (M_t)
   int area = 0;          ///< |M_t| in full-resolution pixels
   /// H_t: mean binary entropy (bits) of the per-pixel foreground probability over M_t, in
-  /// [0, 1]; 1 when the mask is empty.
+  /// [0, 1]; 1 when the mask is empty. Low when the observation clearly supports the mask.
   double entropy = 1.0;
   /// Mean log-likelihood ratio (foreground over background) of the mask's pixels: how target-like
   /// it is; used to order the candidates of Search.
@@ -29,7 +29,8 @@ struct Segmentation {
 
 /// The 2D observation module of RRTrack's closed loop (the paper's CUTIE; DESIGN.md's
 /// `Segmenter` interface). It keeps its own appearance memory, written only when the tracker's
-/// gates allow it (the paper's I_mem^short and I_mem^long). Single-threaded.
+/// gates allow it (the paper's I_mem^short and I_mem^long): Propagate and Search leave the
+/// appearance memory unchanged, so an unverified observation never teaches it. Single-threaded.
 class Segmenter {
  public:
   virtual ~Segmenter() = default;

@@ -138,34 +138,37 @@ TEST_CASE("ColorDepthSegmenter excludes an occluder nearer than the predicted su
 
 TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target looks like the background",
           "[color_depth_segmenter]") {
-  TestAsset camouflaged = testing::ProceduralAssets()[0];
-  camouflaged.name = "grey box";
-  camouflaged.material = Material{};
-  camouflaged.material.albedo = {0.5, 0.5, 0.48};
-  camouflaged.material.procedural.kind = ProceduralTexture::Kind::kStripes;
-  camouflaged.material.procedural.color_a = {0.55, 0.55, 0.52};
-  camouflaged.material.procedural.color_b = {0.42, 0.42, 0.4};
-  camouflaged.material.procedural.period = 0.08;
-  Setup clean_setup(testing::ProceduralAssets()[0]);
-  Setup camouflaged_setup(camouflaged);
+  // Camouflage by editing the images: the target's pixels show the wall behind it (rendered
+  // without the target), its depth stays. The segmenter starts on a camouflaged first frame too,
+  // so that its memory holds the background's colours as the target's.
+  Setup setup(testing::ProceduralAssets()[0]);
+  auto camouflage = [&](const TestView& view) {
+    const Rigid3d away(Eigen::Matrix3d::Identity(), {5.0, 0.0, view.cam_from_obj.translation.z()});
+    const TestView wall = setup.scene.Render(away, setup.camera, Tof(), 99);
+    Frame frame = view.frame;
+    frame.rgb = view.frame.rgb.clone();
+    wall.frame.rgb.copyTo(frame.rgb, view.visible_mask);
+    return frame;
+  };
   Rng rng(21);
   for (int trial = 0; trial < 3; ++trial) {
     const Rigid3d pose = testing::RandomTestPose(rng);
     const Rigid3d next = testing::Perturb(pose, 5 * kDegree, 0.01, rng);
-    double entropy[2];
-    Setup* setups[2] = {&clean_setup, &camouflaged_setup};
-    for (int k = 0; k < 2; ++k) {
-      ColorDepthSegmenter segmenter = setups[k]->Start(pose, 30 + trial);
-      const TestView view = setups[k]->scene.Render(next, setups[k]->camera, Tof(), 40 + trial);
-      const Segmentation s = segmenter.Propagate(view.frame, setups[k]->renderer.Render(next, setups[k]->camera),
-                                                 ViewInObj(next), 16.0);
-      REQUIRE_FALSE(s.empty());
-      CHECK(s.entropy >= 0.0);
-      CHECK(s.entropy <= 1.0);
-      entropy[k] = s.entropy;
+    const TestView first = setup.scene.Render(pose, setup.camera, Tof(), 30 + trial);
+    const TestView view = setup.scene.Render(next, setup.camera, Tof(), 40 + trial);
+    const MaskRender predicted = setup.renderer.Render(next, setup.camera);
+    ColorDepthSegmenter clean(first.frame, first.visible_mask, ViewInObj(pose), setup.asset.info.diameter);
+    ColorDepthSegmenter camouflaged(camouflage(first), first.visible_mask, ViewInObj(pose), setup.asset.info.diameter);
+    const Segmentation a = clean.Propagate(view.frame, predicted, ViewInObj(next), 16.0);
+    const Segmentation b = camouflaged.Propagate(camouflage(view), predicted, ViewInObj(next), 16.0);
+    INFO("trial " << trial << " clean H " << a.entropy << " camouflaged H " << b.entropy);
+    REQUIRE_FALSE(a.empty());
+    REQUIRE_FALSE(b.empty());
+    for (const Segmentation* s : {&a, &b}) {
+      CHECK(s->entropy >= 0.0);
+      CHECK(s->entropy <= 1.0);
     }
-    INFO("trial " << trial << " clean H " << entropy[0] << " camouflaged H " << entropy[1]);
-    CHECK(entropy[0] + 0.2 < entropy[1]);
+    CHECK(a.entropy + 0.2 < b.entropy);
   }
 }
 
@@ -267,8 +270,9 @@ TEST_CASE("ColorDepthSegmenter's short-term memory learns a changed appearance",
   for (int i = 0; i < 5; ++i) segmenter.WriteShortTerm(view.frame, truth);
   const Segmentation after = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), 16.0);
   INFO("likelihood before " << before.likelihood << " after " << after.likelihood);
-  CHECK(before.likelihood < 0.0);
-  CHECK(after.likelihood > 1.0);
+  // Unseen colours are neutral (log odds 0), learnt ones strongly target-like.
+  CHECK(before.likelihood < 0.5);
+  CHECK(after.likelihood > before.likelihood + 1.0);
   CHECK(after.entropy < before.entropy);
 }
 
