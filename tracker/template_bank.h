@@ -13,30 +13,60 @@
 
 namespace rrbench {
 
-/// Parameters of the global descriptor and the offline bank.
+/// Parameters of the global descriptor and the offline bank. A query and the bank it is
+/// compared with must use the same descriptor parameters (crop_size to normal_weight).
 struct TemplateBankOptions {
-  int crop_size = 32;          ///< side of the square, scale-normalised crop the descriptor sees
+  /// Side of the square, scale-normalised crop the descriptor sees; a multiple of 8 (the
+  /// silhouette and relief pools are 8 x 8 cells, the orientation histograms 4 x 4 cells).
+  int crop_size = 32;
+  /// Context added on each side of the mask's bounding square, as a fraction of its side.
+  double crop_padding = 0.1;
+  /// Descriptor block weights (each block is L2-normalised first); at least one is > 0.
+  double silhouette_weight = 1.0;  ///< mask coverage, 8 x 8 cells
+  double contour_weight = 1.0;     ///< silhouette gradient orientations, 8 bins, 4 x 4 cells
+  double relief_weight = 0.7;      ///< depth relief about the median, 8 x 8 cells
+  double normal_weight = 1.0;      ///< depth-normal orientations, 8 bins + frontal, 4 x 4 cells
+
   int offline_n_divides = 2;   ///< geodesic sphere of the offline templates' viewing directions
   int offline_inplane_steps = 12;  ///< in-plane rotations per direction (30 degrees apart)
+  /// Side in pixels of the square depth image each offline template is rendered at; the
+  /// object's bounding sphere fills 60% of it.
+  int template_size = 96;
+
   int online_capacity = 64;    ///< online anchors kept; the oldest is replaced when full
   /// An online anchor closer than this (radians, rotation angle) to an existing one replaces it.
   double online_min_rotation_gap = 10.0 * 3.14159265358979323846 / 180.0;
 
+  /// Throws InputError naming `source` and the key for a value out of range.
   void Check(const std::string& source = "template_bank") const;
+  /// Every parameter, under the keys FromJson reads.
   nlohmann::json ToJson() const;
+  /// Defaults overridden by the members of `json`; throws InputError naming `source` for a
+  /// non-object, an unknown key, a value of the wrong type or one that fails Check.
   static TemplateBankOptions FromJson(const nlohmann::json& json, const std::string& source);
 };
 
 /// A global descriptor of a masked observation (stands in for DINOv2's CLS token): computed on
-/// a square crop around the mask, scale-normalised to crop_size, from geometry first (the
+/// a square crop around the mask, scale-normalised to crop_size, from geometry only (the
 /// silhouette and the depth relief inside it) so that rendered templates and real frames are
 /// comparable; L2-normalised, compared by cosine similarity (a dot product).
 using Descriptor = Eigen::VectorXf;
 
-/// `mask` (CV_8U, frame size) selects the observation; `depth` is CV_32F metres (may be empty:
-/// the depth part is then zero). An empty mask gives an empty descriptor.
+/// Number of values of a non-empty descriptor for `options` (400 for crop_size 32: 64
+/// silhouette + 128 contour + 64 relief + 144 normal values).
+int DescriptorSize(const TemplateBankOptions& options);
+
+/// The descriptor of the observation selected by `mask` (CV_8U, nonzero = object, the size
+/// of `intrinsics`) in `depth` (CV_32F metres, 0 = no measurement, same size; may be empty:
+/// the depth blocks are then zero). The crop is the mask's bounding square, padded by
+/// crop_padding; depth pixels outside the mask or 0 are ignored. The intrinsics give the
+/// metric size of the crop (relief is normalised by it) and the viewing ray through the
+/// crop centre: depth normals and relief are expressed in the frame turned by
+/// ViewpointCompensation onto that ray, so an object off the optical axis describes like the
+/// same view of it on the axis. An empty mask gives an empty descriptor. Deterministic.
+/// Throws std::invalid_argument for images of the wrong type or size.
 Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
-                             const TemplateBankOptions& options);
+                             const Intrinsics& intrinsics, const TemplateBankOptions& options);
 
 /// A retrieved pose hypothesis.
 struct TemplateMatch {
@@ -49,28 +79,50 @@ struct TemplateMatch {
 };
 
 /// A bank of (descriptor, rotation) pairs (the paper's B_off and B_on, Eq. 8), searched by
-/// cosine similarity.
+/// cosine similarity. A default-constructed bank is an empty online bank.
 class TemplateBank {
  public:
   explicit TemplateBank(const TemplateBankOptions& options = {}) : options_(options) {}
 
   /// The offline bank: `mesh` rendered alone (depth and silhouette) at every viewing direction
-  /// of the geodesic sphere and in-plane rotation, centred on the optical axis at a distance
-  /// where it fills the crop, with camera `intrinsics` (for its focal length).
+  /// of the geodesic sphere and in-plane rotation. The mesh's bounding-box centre
+  /// (center_in_obj()) sits on the optical axis of a template camera of its own:
+  /// template_size square pixels, principal point at the image centre, at 8 bounding radii
+  /// from the centre, with the focal length at which the bounding sphere fills 60% of the
+  /// image; `intrinsics` (which must pass Intrinsics::Check) only gives its aspect fy / fx.
+  /// Entry `d * offline_inplane_steps + s` is direction d of GeodesicSphere(offline_n_divides)
+  /// turned by s * 360 / offline_inplane_steps degrees about the optical axis (the image
+  /// turns clockwise on screen, as x goes to y); its rotation is cam_from_obj's. Each
+  /// direction is rendered once and its in-plane copies are rotated images of it, which is
+  /// exact for a pinhole camera. Single-threaded, deterministic. Throws InputError when
+  /// the options fail Check or the mesh fails Mesh::Check.
   static TemplateBank BuildOffline(const Mesh& mesh, const Intrinsics& intrinsics,
                                    const TemplateBankOptions& options);
 
   /// Adds an online anchor: the descriptor of a verified observation and its pose's rotation
   /// *with viewpoint compensation undone* (the rotation as if the object sat on the optical
-  /// axis). An anchor within online_min_rotation_gap of an existing one replaces it; beyond
-  /// capacity the oldest is dropped.
+  /// axis). An anchor within online_min_rotation_gap of an existing one (the nearest, lowest
+  /// index on ties; object symmetries are not considered) replaces it in place; when the
+  /// bank is full the oldest anchor (least recently added or replaced) is replaced in place.
+  /// Preconditions (std::invalid_argument): a non-empty descriptor of the bank's size and a
+  /// rotation (IsRotation); std::logic_error on an offline bank.
   void AddAnchor(const Descriptor& descriptor, const Eigen::Matrix3d& centred_rotation);
 
-  /// The `k` most similar entries, most similar first (ties by index).
+  /// The `k` most similar entries, most similar first (ties by index): a brute-force scan of
+  /// dot products. Empty for an empty query or k <= 0; all entries when k >= size().
+  /// Precondition (std::invalid_argument): a non-empty query has the bank's descriptor size.
   std::vector<TemplateMatch> TopK(const Descriptor& query, int k) const;
 
   size_t size() const { return rotations_.size(); }
   const TemplateBankOptions& options() const { return options_; }
+  /// Entry `index` (0 <= index < size()).
+  const Descriptor& descriptor(int index) const { return descriptors_[index]; }
+  const Eigen::Matrix3d& rotation(int index) const { return rotations_[index]; }
+  /// Whether BuildOffline made this bank (AddAnchor then refuses).
+  bool is_offline() const { return offline_; }
+  /// Offline bank: the mesh point (bounding-box centre, object frame, metres) the templates put
+  /// on the optical axis; recovery puts it on the ray through the mask centre. Zero online.
+  const Eigen::Vector3d& center_in_obj() const { return center_in_obj_; }
 
  private:
   TemplateBankOptions options_;
@@ -78,9 +130,13 @@ class TemplateBank {
   std::vector<Eigen::Matrix3d> rotations_;
   std::vector<long> ages_;
   long clock_ = 0;
+  bool offline_ = false;
+  Eigen::Vector3d center_in_obj_ = Eigen::Vector3d::Zero();
 };
 
-/// The rotation that turns the optical axis (0, 0, 1) onto the viewing ray through `pixel`:
+/// The rotation that turns the optical axis (0, 0, 1) onto the viewing ray through `pixel`
+/// (image coordinates, pixel centres at integers: Intrinsics::BackProject), about the axis
+/// perpendicular to both (the smallest such rotation; identity at the principal point):
 /// an object seen at `pixel` with camera rotation R looks like an object on the axis with
 /// rotation ViewpointCompensation(...)^T * R. Recovery uses it both ways (paper: "viewpoint
 /// compensation is applied to the offline hypotheses").
