@@ -186,7 +186,8 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   const JsonReader reader(json, source);
   reader.ExpectObject();
   std::vector<std::string> known;
-  for (const auto& item : options.ToJson().items()) known.push_back(item.key());
+  const nlohmann::json defaults = options.ToJson();  // items() must not outlive its object
+  for (const auto& item : defaults.items()) known.push_back(item.key());
   reader.RejectUnknownKeys(known);
   auto part = [&](const char* key) { return json.at(key); };
   auto where = [&](const char* key) { return source + ": " + key; };
@@ -278,7 +279,7 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
         TemplateBank::BuildOffline(object.mesh, init.frame.intrinsics, options.template_bank));
   }
   if (options_.use_recovery && cv::countNonZero(init.visible_mask) > 0) {
-    const Descriptor descriptor = ComputeDescriptor(init.visible_mask, init.frame.depth, options.template_bank);
+    const Descriptor descriptor = ComputeDescriptor(init.visible_mask, init.frame.depth, init.frame.intrinsics, options.template_bank);
     const Eigen::Matrix3d compensation =
         ViewpointCompensation(init.frame.intrinsics, BoxCentre(init.visible_mask));
     if (descriptor.size() > 0) online_bank_.AddAnchor(descriptor, compensation.transpose() * init.cam_from_obj.rotation);
@@ -374,7 +375,7 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
   const bool anchor = frame_index_ - last_anchor_frame_ >= options_.bank_write_interval && write_bank;
   if (!probe && !anchor) return;
   start = Clock::now();
-  const Descriptor descriptor = ComputeDescriptor(observed.mask, frame.depth, options_.template_bank);
+  const Descriptor descriptor = ComputeDescriptor(observed.mask, frame.depth, frame.intrinsics, options_.template_bank);
   if (descriptor.size() > 0) {
     if (probe) {
       // The retrieval similarity a correct, well-seen view reaches: each bank's own statistic.
@@ -507,7 +508,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     const double surface_depth = MedianDepth(frame.depth, mask.mask);
     if (surface_depth <= 0.0) continue;
     start = Clock::now();
-    const Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, options_.template_bank);
+    const Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
     Charge(result.module_ms, "descriptor", start);
     if (descriptor.size() == 0) continue;
     // Dual-bank retrieval: each bank's top K, each held to its own threshold.

@@ -101,7 +101,8 @@ TemplateBankOptions TemplateBankOptions::FromJson(const nlohmann::json& json,
   const JsonReader reader(json, source);
   reader.ExpectObject();
   std::vector<std::string> known;
-  for (const auto& item : options.ToJson().items()) known.push_back(item.key());
+  const nlohmann::json defaults = options.ToJson();  // items() must not outlive it
+  for (const auto& item : defaults.items()) known.push_back(item.key());
   reader.RejectUnknownKeys(known);
   auto number = [&](const char* key, double& value) {
     if (reader.Has(key)) value = reader[key].Number();

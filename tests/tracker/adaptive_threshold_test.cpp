@@ -40,7 +40,7 @@ TEST_CASE("EmaMad follows a noisy signal and clamps its thresholds", "[adaptive_
   rule.default_value = 0.5;
   rule.min_value = 0.2;
   rule.max_value = 0.88;
-  CHECK(statistic.Lower(rule) == Approx(0.9 - 3.0 * statistic.deviation()));
+  CHECK(statistic.Lower(rule) == Approx(statistic.mean() - 3.0 * statistic.deviation()));
   CHECK(statistic.Upper(rule) == 0.88);  // clamped
   rule.k = 100.0;
   CHECK(statistic.Lower(rule) == 0.2);  // clamped
