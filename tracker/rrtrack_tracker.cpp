@@ -124,6 +124,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   CheckRule(support_bank, source, "support_bank");
   CheckRule(similarity_offline, source, "similarity_offline");
   CheckRule(similarity_online, source, "similarity_online");
+  CheckRule(support_accept, source, "support_accept");
   if (!(snap_min_area_px >= 0.0)) throw InputError(source, "snap_min_area_px", "expected >= 0");
   if (!(lost_min_area_px >= 0.0)) throw InputError(source, "lost_min_area_px", "expected >= 0");
   if (stagnation_window < 1) throw InputError(source, "stagnation_window", "expected >= 1");
@@ -138,6 +139,9 @@ void RRTrackOptions::Check(const std::string& source) const {
   if (retrieval_k < 1) throw InputError(source, "retrieval_k", "expected >= 1");
   if (recovery_masks < 1) throw InputError(source, "recovery_masks", "expected >= 1");
   if (fallback_k < 0) throw InputError(source, "fallback_k", "expected >= 0");
+  if (!(max_recovery_shift_diameters > 0.0)) {
+    throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
+  }
   if (bank_write_interval < 1) throw InputError(source, "bank_write_interval", "expected >= 1");
   if (similarity_probe_interval < 1) throw InputError(source, "similarity_probe_interval", "expected >= 1");
 }
@@ -167,6 +171,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"support_bank", support_bank.ToJson()},
           {"similarity_offline", similarity_offline.ToJson()},
           {"similarity_online", similarity_online.ToJson()},
+          {"support_accept", support_accept.ToJson()},
           {"snap_min_area_px", snap_min_area_px},
           {"lost_min_area_px", lost_min_area_px},
           {"stagnation_window", stagnation_window},
@@ -177,6 +182,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"retrieval_k", retrieval_k},
           {"recovery_masks", recovery_masks},
           {"fallback_k", fallback_k},
+          {"max_recovery_shift_diameters", max_recovery_shift_diameters},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
 }
@@ -235,6 +241,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   rule("support_bank", options.support_bank);
   rule("similarity_offline", options.similarity_offline);
   rule("similarity_online", options.similarity_online);
+  rule("support_accept", options.support_accept);
   number("snap_min_area_px", options.snap_min_area_px);
   number("lost_min_area_px", options.lost_min_area_px);
   integer("stagnation_window", options.stagnation_window);
@@ -245,6 +252,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   integer("retrieval_k", options.retrieval_k);
   integer("recovery_masks", options.recovery_masks);
   integer("fallback_k", options.fallback_k);
+  number("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
   integer("bank_write_interval", options.bank_write_interval);
   integer("similarity_probe_interval", options.similarity_probe_interval);
   options.Check(source);
@@ -285,6 +293,8 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
     if (descriptor.size() > 0) online_bank_.AddAnchor(descriptor, compensation.transpose() * init.cam_from_obj.rotation);
   }
   history_.push_back(init.cam_from_obj);
+  reference_area_px_ = std::max(1, cv::countNonZero(init.visible_mask));
+  reference_depth_ = init.cam_from_obj.translation.z();
 }
 
 double RRTrackTracker::Threshold(const EmaMad& statistic, const ThresholdRule& rule, bool upper) const {
@@ -322,14 +332,18 @@ RRTrackTracker::Hypothesis RRTrackTracker::Evaluate(const Frame& frame, const Ri
 std::optional<Rigid3d> RRTrackTracker::SnapProposal(const Frame& frame, const Segmentation& observed,
                                                     const Rigid3d& previous) const {
   const double surface_depth = MedianDepth(frame.depth, observed.mask);
-  if (surface_depth <= 0.0) return std::nullopt;
   // The mask centre and the median depth are those of the visible surface; the object's
   // origin sits behind it. Carry the offsets the previous pose shows between its projected
   // origin and its silhouette's box centre, and between its origin's depth and its surface's.
+  // Without depth in the mask (out of the sensor's range), the depth follows the mask's scale.
   const MaskRender render = mask_renderer_.Render(previous, frame.intrinsics);
   Eigen::Vector2d centre = BoxCentre(observed.mask);
   double depth = surface_depth + 0.5 * bounding_radius_;
-  if (!render.empty()) {
+  if (surface_depth <= 0.0) {
+    if (render.empty() || observed.empty()) return std::nullopt;
+    const double rendered_area = render.area / (render.scale * render.scale);
+    depth = previous.translation.z() * std::sqrt(rendered_area / observed.area);
+  } else if (!render.empty()) {
     const cv::Mat silhouette = FullResolutionMask(render, observed.mask.size());
     const Eigen::Vector3d origin_in_cam = previous.translation;
     if (origin_in_cam.z() > 0.0 && cv::countNonZero(silhouette) > 0) {
@@ -460,11 +474,16 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
       result.state = TrackState::kLost;
     }
   } else {
-    // A stable frame feeds the statistics and, through the gates, the memories.
+    // A stable frame (no snap, no loss, P at least tau_track) feeds the statistics and,
+    // through the gates, the memories.
     if (!snapped && p >= tau_track) {
       precision_.Update(p);
       support_.Update(s);
       entropy_.Update(observed.entropy);
+      if (!best.render.empty()) {
+        reference_area_px_ = best.render.area / (best.render.scale * best.render.scale);
+        reference_depth_ = pose.translation.z();
+      }
     }
     WriteMemories(frame, observed, best, result);
     if (best.refined.converged) {
@@ -506,7 +525,12 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   int tried = 0;
   for (const Segmentation& mask : masks) {
     const double surface_depth = MedianDepth(frame.depth, mask.mask);
-    if (surface_depth <= 0.0) continue;
+    // The origin's depth: behind the median surface depth, or from the mask's scale against
+    // the last well-tracked view when the mask has no depth (beyond the sensor's range).
+    const double depth = surface_depth > 0.0
+                             ? surface_depth + 0.5 * bounding_radius_
+                             : reference_depth_ * std::sqrt(reference_area_px_ / std::max(1, mask.area));
+    if (!(depth > 0.0)) continue;
     start = Clock::now();
     const Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
     Charge(result.module_ms, "descriptor", start);
@@ -528,13 +552,16 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
 
     const Eigen::Vector2d centre = BoxCentre(mask.mask);
     const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, centre);
-    const Eigen::Vector3d translation =
-        (surface_depth + 0.5 * bounding_radius_) * frame.intrinsics.BackProject(centre, 1.0);
+    const Eigen::Vector3d translation = depth * frame.intrinsics.BackProject(centre, 1.0);
     for (const TemplateMatch& match : candidates) {
       // The template rotation is that of an object on the optical axis; turn it onto the ray.
       const Rigid3d initial(compensation * match.rotation, translation);
       Hypothesis hypothesis = Evaluate(frame, initial, mask, result.module_ms);
       ++tried;
+      // A refinement that ran far along the ray from where the observation put the object
+      // has diverged; it must not win by a lucky overlap.
+      const double moved = (hypothesis.refined.cam_from_obj.translation - translation).norm();
+      if (moved > options_.max_recovery_shift_diameters * diameter_) continue;
       start = Clock::now();
       const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
       Charge(result.module_ms, "rank", start);
@@ -551,8 +578,11 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     result.signals["S_star"] = best->agreement.support;
     result.score = best_score;
   }
-  // Acceptance (Eq. 12): the best-ranked hypothesis must explain the observed mask.
-  if (best && best->agreement.precision > tau_track) {
+  // Acceptance (Eq. 12): the best-ranked hypothesis must explain the observed mask, and (our
+  // addition) cover enough of it: a pose whose render swallows the mask has P = 1.
+  const double rho_accept = Threshold(support_, options_.support_accept);
+  result.signals["rho_accept"] = rho_accept;
+  if (best && best->agreement.precision > tau_track && best->agreement.support > rho_accept) {
     lost_ = false;
     history_.clear();
     history_.push_back(best->refined.cam_from_obj);

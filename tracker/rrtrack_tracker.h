@@ -51,6 +51,8 @@ struct RRTrackOptions {
   ThresholdRule support_bank{1.0, 0.80, 0.50, 0.97};      ///< rho_bank
   ThresholdRule similarity_offline{3.0, 0.60, 0.30, 0.95};  ///< per-bank retrieval validation
   ThresholdRule similarity_online{3.0, 0.70, 0.30, 0.98};
+  /// Recovery acceptance also needs S* above this (not in the paper: see docs/tracker.md).
+  ThresholdRule support_accept{3.0, 0.40, 0.20, 0.80};
 
   double snap_min_area_px = 150.0;  ///< a_snap
   double lost_min_area_px = 40.0;   ///< a_lost
@@ -65,6 +67,9 @@ struct RRTrackOptions {
   int retrieval_k = 5;              ///< K_ret per bank
   int recovery_masks = 2;           ///< candidate masks from the segmenter's global search
   int fallback_k = 12;              ///< offline templates tried when no candidate passes its bank
+  /// A recovery hypothesis whose refinement moved farther than this from its initial
+  /// translation (in object diameters) is discarded as diverged.
+  double max_recovery_shift_diameters = 1.0;
   int bank_write_interval = 10;     ///< frames between online anchors
   int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
 
@@ -122,6 +127,10 @@ class RRTrackTracker : public Tracker {
   int last_anchor_frame_ = -1000000;
   int last_probe_frame_ = -1000000;
   std::deque<Rigid3d> history_;  ///< recent output poses, newest last (velocity, stagnation)
+  /// The rendered area (full-resolution px) and origin depth of the last well-tracked view:
+  /// the scale reference for a depth guess where the sensor gives none.
+  double reference_area_px_ = 1.0;
+  double reference_depth_ = 0.0;
 };
 
 }  // namespace rrbench
