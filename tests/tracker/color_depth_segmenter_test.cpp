@@ -47,6 +47,23 @@ SensorModel Tof() {
   return sensor;
 }
 
+/// A colour of the most common 16^3 bin under `mask`: the target's typical colour.
+cv::Scalar MostCommonColour(const cv::Mat& bgr, const cv::Mat& mask) {
+  std::vector<int> count(4096, 0);
+  std::vector<cv::Vec3b> example(4096);
+  for (int y = 0; y < bgr.rows; ++y) {
+    for (int x = 0; x < bgr.cols; ++x) {
+      if (!mask.at<uchar>(y, x)) continue;
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(y, x);
+      const int bin = ((c[0] >> 4) << 8) | ((c[1] >> 4) << 4) | (c[2] >> 4);
+      ++count[bin];
+      example[bin] = c;
+    }
+  }
+  const cv::Vec3b c = example[std::max_element(count.begin(), count.end()) - count.begin()];
+  return cv::Scalar(c[0], c[1], c[2]);
+}
+
 /// An asset, its scene and a mask renderer, and a segmenter started on a first frame.
 struct Setup {
   explicit Setup(const TestAsset& a, const Intrinsics& k = testing::TestIntrinsics())
@@ -62,6 +79,17 @@ struct Setup {
   Intrinsics camera;
   TestView first;
 };
+
+/// `view`'s frame with the target's pixels showing the wall behind it (rendered without the
+/// target); the depth is kept.
+Frame Camouflaged(Setup& setup, const TestView& view) {
+  const Rigid3d away(Eigen::Matrix3d::Identity(), {5.0, 0.0, view.cam_from_obj.translation.z()});
+  const TestView wall = setup.scene.Render(away, setup.camera, Tof(), 99);
+  Frame frame = view.frame;
+  frame.rgb = view.frame.rgb.clone();
+  wall.frame.rgb.copyTo(frame.rgb, view.visible_mask);
+  return frame;
+}
 
 TEST_CASE("ColorDepthSegmenter propagates the visible mask from a true or slightly wrong prediction",
           "[color_depth_segmenter]") {
@@ -101,21 +129,22 @@ TEST_CASE("ColorDepthSegmenter excludes an occluder nearer than the predicted su
   const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 2);
   const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
 
-  // A patch over the left third of the object, painted in the object's own mean colour, so that
-  // only depth can tell it apart; placed 10 cm in front of the object.
+  // A patch over the left third of the object and the wall beside it, all in the target's
+  // colours (its own pixels, the wall painted in its most common colour) so that only depth
+  // can tell it apart; placed 10 cm in front of the object.
   const cv::Rect box = cv::boundingRect(view.visible_mask);
   const cv::Rect patch(box.x - 4, box.y - 4, box.width / 3 + 4, box.height + 8);
-  const cv::Scalar object_colour = cv::mean(view.frame.rgb, view.visible_mask);
   const float object_depth = static_cast<float>(cv::mean(view.frame.depth, view.visible_mask)[0]);
   cv::Mat patch_mask = cv::Mat::zeros(view.visible_mask.size(), CV_8U);
   patch_mask(patch).setTo(255);
-  cv::Mat visible_patch;
+  cv::Mat visible_patch, wall_patch;
   cv::bitwise_and(patch_mask, view.visible_mask, visible_patch);
+  cv::bitwise_and(patch_mask, ~view.visible_mask, wall_patch);
   REQUIRE(cv::countNonZero(visible_patch) > 200);
 
   Frame painted = view.frame;
   painted.rgb = view.frame.rgb.clone();
-  painted.rgb(patch).setTo(object_colour);
+  painted.rgb.setTo(MostCommonColour(view.frame.rgb, view.visible_mask), wall_patch);
   Frame occluded = painted;
   occluded.depth = view.frame.depth.clone();
   occluded.depth(patch).setTo(object_depth - 0.10f);
@@ -128,12 +157,35 @@ TEST_CASE("ColorDepthSegmenter excludes an occluder nearer than the predicted su
   cv::bitwise_and(view.visible_mask, ~patch_mask, unoccluded);
   CHECK(Iou(with_occluder.mask, unoccluded) > 0.8);
 
-  // Control: the same paint at the object's depth is target-like and kept, so it is the depth
-  // test that excludes the occluder.
+  // Control: at the object's depth the same pixels are kept, so it is the depth test that
+  // excludes the occluder.
   const Segmentation without_occluder = segmenter.Propagate(painted, predicted, ViewInObj(pose), 16.0);
   cv::Mat kept;
   cv::bitwise_and(without_occluder.mask, visible_patch, kept);
   CHECK(cv::countNonZero(kept) > 0.8 * cv::countNonZero(visible_patch));
+}
+
+TEST_CASE("ColorDepthSegmenter keeps only the regions connected to the prediction", "[color_depth_segmenter]") {
+  // A target-coloured blob at the target's depth inside the search window but apart from the
+  // predicted silhouette (a distractor, or a part of the image the prior does not explain).
+  Setup setup(testing::ProceduralAssets()[2]);
+  Rng rng(6);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  ColorDepthSegmenter segmenter = setup.Start(pose, 3);
+  const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 4);
+  const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
+  const cv::Rect box = cv::boundingRect(view.visible_mask);
+  const cv::Rect blob(box.x + box.width + 8, box.y + box.height / 2 - 5, 10, 10);
+  Frame frame = view.frame;
+  frame.rgb = view.frame.rgb.clone();
+  frame.depth = view.frame.depth.clone();
+  frame.rgb(blob).setTo(MostCommonColour(view.frame.rgb, view.visible_mask));
+  frame.depth(blob).setTo(cv::mean(view.frame.depth, view.visible_mask)[0]);
+  const double margin = 24.0;
+  const Segmentation s = segmenter.Propagate(frame, predicted, ViewInObj(pose), margin);
+  REQUIRE(s.roi.contains(blob.br()));
+  CHECK(cv::countNonZero(s.mask(blob)) == 0);
+  CHECK(Iou(s.mask, view.visible_mask) > 0.85);
 }
 
 TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target looks like the background",
@@ -142,14 +194,7 @@ TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target
   // without the target), its depth stays. The segmenter starts on a camouflaged first frame too,
   // so that its memory holds the background's colours as the target's.
   Setup setup(testing::ProceduralAssets()[0]);
-  auto camouflage = [&](const TestView& view) {
-    const Rigid3d away(Eigen::Matrix3d::Identity(), {5.0, 0.0, view.cam_from_obj.translation.z()});
-    const TestView wall = setup.scene.Render(away, setup.camera, Tof(), 99);
-    Frame frame = view.frame;
-    frame.rgb = view.frame.rgb.clone();
-    wall.frame.rgb.copyTo(frame.rgb, view.visible_mask);
-    return frame;
-  };
+  auto camouflage = [&](const TestView& view) { return Camouflaged(setup, view); };
   Rng rng(21);
   for (int trial = 0; trial < 3; ++trial) {
     const Rigid3d pose = testing::RandomTestPose(rng);
@@ -170,6 +215,22 @@ TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target
     }
     CHECK(a.entropy + 0.2 < b.entropy);
   }
+}
+
+TEST_CASE("ColorDepthSegmenter falls back on the predicted silhouette without colour or depth evidence",
+          "[color_depth_segmenter]") {
+  Setup setup(testing::ProceduralAssets()[3]);
+  Rng rng(12);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  const TestView first = setup.scene.Render(pose, setup.camera, Tof(), 70);
+  ColorDepthSegmenter segmenter(Camouflaged(setup, first), first.visible_mask, ViewInObj(pose), setup.asset.info.diameter);
+  const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 71);
+  Frame frame = Camouflaged(setup, view);
+  frame.depth = cv::Mat::zeros(frame.depth.size(), CV_32F);  // no depth measured
+  const Segmentation s = segmenter.Propagate(frame, setup.renderer.Render(pose, setup.camera), ViewInObj(pose), 16.0);
+  INFO("IoU " << Iou(s.mask, view.visible_mask) << " H " << s.entropy);
+  CHECK(Iou(s.mask, view.visible_mask) > 0.8);
+  CHECK(s.entropy > 0.8);  // and says that it saw nothing to support it
 }
 
 TEST_CASE("ColorDepthSegmenter gives an empty mask for an empty prediction", "[color_depth_segmenter]") {
@@ -335,6 +396,37 @@ TEST_CASE("ColorDepthSegmenter Propagate timing", "[.][color_depth_segmenter_ben
               box.height, milliseconds[milliseconds.size() / 2], milliseconds[milliseconds.size() / 10],
               milliseconds[milliseconds.size() * 9 / 10], iou);
   CHECK(iou > 0.7);
+}
+
+// Not a test: IoU statistics of Propagate and Search over many random poses, to see the margins
+// of the contracts above. Run with "[color_depth_segmenter_benchmark]".
+TEST_CASE("ColorDepthSegmenter accuracy statistics", "[.][color_depth_segmenter_benchmark]") {
+  Rng rng(101);
+  for (const TestAsset& asset : testing::ProceduralAssets()) {
+    Setup setup(asset);
+    std::vector<double> exact_iou, off_iou, search_iou;
+    for (int trial = 0; trial < 40; ++trial) {
+      const Rigid3d start = testing::RandomTestPose(rng);
+      ColorDepthSegmenter segmenter = setup.Start(start, 1000 + trial);
+      const Rigid3d truth = testing::Perturb(start, 10 * kDegree, 0.02, rng);
+      const TestView view = setup.scene.Render(truth, setup.camera, Tof(), 2000 + trial);
+      const Rigid3d wrong = Offset(truth, 5 * kDegree, 0.01, rng);
+      exact_iou.push_back(Iou(segmenter.Propagate(view.frame, setup.renderer.Render(truth, setup.camera),
+                                                  ViewInObj(truth), 16.0).mask, view.visible_mask));
+      off_iou.push_back(Iou(segmenter.Propagate(view.frame, setup.renderer.Render(wrong, setup.camera),
+                                                ViewInObj(wrong), 16.0).mask, view.visible_mask));
+      const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
+      search_iou.push_back(candidates.empty() ? 0.0 : Iou(candidates[0].mask, view.visible_mask));
+    }
+    auto summary = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      char text[96];
+      std::snprintf(text, sizeof(text), "min %.3f p10 %.3f median %.3f", v.front(), v[v.size() / 10], v[v.size() / 2]);
+      return std::string(text);
+    };
+    std::printf("%-13s exact %s | off 1cm/5deg %s | search %s\n", asset.name.c_str(), summary(exact_iou).c_str(),
+                summary(off_iou).c_str(), summary(search_iou).c_str());
+  }
 }
 
 }  // namespace
