@@ -31,6 +31,24 @@ void Blend(std::vector<float>& histogram, const std::vector<float>& fresh, doubl
   for (size_t i = 0; i < histogram.size(); ++i) histogram[i] = (1.0f - r) * histogram[i] + r * fresh[i];
 }
 
+/// The histogram blurred by [1 2 1] / 4 along each colour axis (bins b * n^2 + g * n + r): a
+/// kernel density, so that a shade one bin away from the ones seen (a face turned to the
+/// light) keeps its side's likelihood instead of becoming an unseen, neutral colour.
+std::vector<float> SmoothHistogram(const std::vector<float>& histogram, int bins_per_channel) {
+  const int n = bins_per_channel;
+  std::vector<float> a = histogram, b(histogram.size());
+  for (const int stride : {1, n, n * n}) {
+    for (int i = 0; i < static_cast<int>(a.size()); ++i) {
+      const int coordinate = (i / stride) % n;
+      const float left = coordinate > 0 ? a[i - stride] : a[i];
+      const float right = coordinate < n - 1 ? a[i + stride] : a[i];
+      b[i] = 0.25f * left + 0.5f * a[i] + 0.25f * right;
+    }
+    std::swap(a, b);
+  }
+  return a;
+}
+
 Eigen::Vector3d UnitOrZero(const Eigen::Vector3d& v) {
   const double n = v.norm();
   return n > 0.0 ? Eigen::Vector3d(v / n) : Eigen::Vector3d::Zero();
@@ -117,6 +135,7 @@ nlohmann::json ColorDepthSegmenterOptions::ToJson() const {
           {"max_scale", max_scale},
           {"max_grid_px", max_grid_px},
           {"bins_per_channel", bins_per_channel},
+          {"smooth_histograms", smooth_histograms},
           {"depth_sigma_min", depth_sigma_min},
           {"depth_sigma_diameter", depth_sigma_diameter},
           {"depth_peak_ratio", depth_peak_ratio},
@@ -159,6 +178,7 @@ ColorDepthSegmenterOptions ColorDepthSegmenterOptions::FromJson(const nlohmann::
   number("max_scale", options.max_scale);
   integer("max_grid_px", options.max_grid_px);
   integer("bins_per_channel", options.bins_per_channel);
+  if (reader.Has("smooth_histograms")) options.smooth_histograms = reader["smooth_histograms"].Bool();
   number("depth_sigma_min", options.depth_sigma_min);
   number("depth_sigma_diameter", options.depth_sigma_diameter);
   number("depth_peak_ratio", options.depth_peak_ratio);
@@ -358,9 +378,18 @@ Segmentation ColorDepthSegmenter::Propagate(const Frame& frame, const MaskRender
     colour_log_odds_.resize(bins);
     const float w = static_cast<float>(options_.short_term_weight);
     const std::vector<float>& key = keyframes_[keyframe].foreground;
+    std::vector<float> foreground(bins), background(bins);
     for (int b = 0; b < bins; ++b) {
-      const float f = w * short_term_.foreground(b) + (1.0f - w) * key[b] + kHistogramFloor;
-      const float g = short_term_.background(b) + kHistogramFloor;
+      foreground[b] = w * short_term_.foreground(b) + (1.0f - w) * key[b];
+      background[b] = short_term_.background(b);
+    }
+    if (options_.smooth_histograms) {
+      foreground = SmoothHistogram(foreground, options_.bins_per_channel);
+      background = SmoothHistogram(background, options_.bins_per_channel);
+    }
+    for (int b = 0; b < bins; ++b) {
+      const float f = foreground[b] + kHistogramFloor;
+      const float g = background[b] + kHistogramFloor;
       colour_odds_[b] = std::clamp(f / g, 1.0f / max_odds, max_odds);
       colour_log_odds_[b] = std::log(colour_odds_[b]);
     }
@@ -466,15 +495,22 @@ std::vector<Segmentation> ColorDepthSegmenter::Search(const Frame& frame, int ma
   const int grid_width = std::max(1, static_cast<int>(std::ceil(image.width * scale - 1e-9)));
   const int grid_height = std::max(1, static_cast<int>(std::ceil(image.height * scale - 1e-9)));
 
-  // Foreground: per bin the most target-like memory; background: the global histogram.
   const int bins = short_term_.bin_count();
   const float clamp_low = static_cast<float>(options_.posterior_clamp), clamp_high = 1.0f - clamp_low;
   const float max_odds = clamp_high / clamp_low;
+  // Foreground: per bin the most target-like memory; background (scenery): the global one.
+  std::vector<float> target(bins), scenery = global_background_;
+  for (int b = 0; b < bins; ++b) {
+    target[b] = short_term_.foreground(b);
+    for (const Keyframe& k : keyframes_) target[b] = std::max(target[b], k.foreground[b]);
+  }
+  if (options_.smooth_histograms) {
+    target = SmoothHistogram(target, options_.bins_per_channel);
+    scenery = SmoothHistogram(scenery, options_.bins_per_channel);
+  }
   std::vector<float> log_odds_of_bin(bins);
   for (int b = 0; b < bins; ++b) {
-    float f = short_term_.foreground(b);
-    for (const Keyframe& k : keyframes_) f = std::max(f, k.foreground[b]);
-    const float odds = std::clamp((f + kHistogramFloor) / (global_background_[b] + kHistogramFloor),
+    const float odds = std::clamp((target[b] + kHistogramFloor) / (scenery[b] + kHistogramFloor),
                                   1.0f / max_odds, max_odds);
     log_odds_of_bin[b] = std::log(odds);
   }

@@ -23,6 +23,7 @@ struct ColorDepthSegmenterOptions {
   double max_scale = 1.0;        ///< ... upper bound (<= 1: never finer than the camera)
   int max_grid_px = 128;         ///< grid width and height cap (lowers the scale when exceeded)
   int bins_per_channel = 16;     ///< colour histogram bins per BGR channel (power of two)
+  bool smooth_histograms = true; ///< read histograms blurred by one bin (shading changes)
   // Depth likelihood against the predicted render's depth z_ref.
   double depth_sigma_min = 0.01;       ///< foreground sigma is max(this, fraction * diameter)
   double depth_sigma_diameter = 0.15;  ///< ... fraction of the object diameter

@@ -417,6 +417,13 @@ TEST_CASE("ColorDepthSegmenter accuracy statistics", "[.][color_depth_segmenter_
                                                 ViewInObj(wrong), 16.0).mask, view.visible_mask));
       const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
       search_iou.push_back(candidates.empty() ? 0.0 : Iou(candidates[0].mask, view.visible_mask));
+      if (search_iou.back() < 0.5) {
+        std::fprintf(stderr, "  %s trial %d: Search gave %zu candidates:", asset.name.c_str(), trial, candidates.size());
+        for (const Segmentation& c : candidates) {
+          std::fprintf(stderr, " (area %d, IoU %.2f, likelihood %.2f)", c.area, Iou(c.mask, view.visible_mask), c.likelihood);
+        }
+        std::fprintf(stderr, ", visible area %d\n", cv::countNonZero(view.visible_mask));
+      }
     }
     auto summary = [](std::vector<double> v) {
       std::sort(v.begin(), v.end());
