@@ -371,9 +371,11 @@ TEST_CASE("ColorDepthSegmenterOptions reject unknown keys and bad values", "[col
   CHECK_THROWS_AS(setup.Start(testing::RandomTestPose(rng), 1, bad), InputError);
 }
 
-// Not a test: the Propagate timing on a 640x480 frame with a ~100 px object. Run with
+// Not a test: timings on a 640x480 frame with a ~100 px object, one thread. Each Propagate
+// follows a WriteShortTerm, as in tracking, so it pays for rebuilding its colour lookup table.
+// Run with
 //   build/tests/rrbench_tracker_tests "[color_depth_segmenter_benchmark]"
-TEST_CASE("ColorDepthSegmenter Propagate timing", "[.][color_depth_segmenter_benchmark]") {
+TEST_CASE("ColorDepthSegmenter timing", "[.][color_depth_segmenter_benchmark]") {
   const TestAsset asset = testing::ProceduralAssets()[0];
   Setup setup(asset, testing::TestIntrinsics(640, 480, 520.0));
   Rng rng(2);
@@ -383,19 +385,47 @@ TEST_CASE("ColorDepthSegmenter Propagate timing", "[.][color_depth_segmenter_ben
   const TestView view = setup.scene.Render(next, setup.camera, Tof(), 2);
   const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
   const cv::Rect box = cv::boundingRect(view.visible_mask);
-  std::vector<double> milliseconds;
-  double iou = 0.0;
-  for (int i = 0; i < 300; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    const Segmentation s = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), 0.25 * std::max(box.width, box.height));
-    milliseconds.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    iou = Iou(s.mask, view.visible_mask);
+  const int size = std::max(box.width, box.height);
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  };
+  auto report = [](const char* what, std::vector<double> ms) {
+    std::sort(ms.begin(), ms.end());
+    std::printf("%-44s median %.3f ms, p10 %.3f, p90 %.3f\n", what, ms[ms.size() / 2], ms[ms.size() / 10],
+                ms[ms.size() * 9 / 10]);
+  };
+  std::printf("640x480 frame, object %dx%d px\n", box.width, box.height);
+  for (const double margin_fraction : {0.25, 0.5, 1.0}) {
+    std::vector<double> propagate, write;
+    double iou = 0.0;
+    for (int i = 0; i < 300; ++i) {
+      auto start = Clock::now();
+      const Segmentation s = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), margin_fraction * size);
+      propagate.push_back(since(start));
+      start = Clock::now();
+      segmenter.WriteShortTerm(view.frame, s);
+      write.push_back(since(start));
+      iou = Iou(s.mask, view.visible_mask);
+    }
+    char what[64];
+    std::snprintf(what, sizeof(what), "Propagate, margin %.2f x size (IoU %.3f)", margin_fraction, iou);
+    report(what, propagate);
+    if (margin_fraction == 0.25) report("WriteShortTerm", write);
+    CHECK(iou > 0.7);
   }
-  std::sort(milliseconds.begin(), milliseconds.end());
-  std::printf("Propagate 640x480, object %dx%d px: median %.3f ms, p10 %.3f, p90 %.3f (IoU %.3f)\n", box.width,
-              box.height, milliseconds[milliseconds.size() / 2], milliseconds[milliseconds.size() / 10],
-              milliseconds[milliseconds.size() * 9 / 10], iou);
-  CHECK(iou > 0.7);
+  std::vector<double> search, write_long;
+  for (int i = 0; i < 100; ++i) {
+    auto start = Clock::now();
+    const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
+    search.push_back(since(start));
+    CHECK_FALSE(candidates.empty());
+    start = Clock::now();
+    segmenter.WriteLongTerm(view.frame, view.visible_mask, ViewInObj(next));
+    write_long.push_back(since(start));
+  }
+  report("Search (whole frame at 1/4)", search);
+  report("WriteLongTerm", write_long);
 }
 
 // Not a test: IoU statistics of Propagate and Search over many random poses, to see the margins
