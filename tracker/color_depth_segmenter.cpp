@@ -222,19 +222,16 @@ ColorDepthSegmenter::ColorDepthSegmenter(const Frame& first_frame, const cv::Mat
   keyframe.foreground = ForegroundHistogram(first_frame.rgb, visible_mask, cv::Mat());
   keyframe.last_used = ++clock_;
   keyframes_.push_back(std::move(keyframe));
+  // The global background starts as the whole first frame but the target.
   global_background_.assign(short_term_.bin_count(), 0.0f);
-  cv::Mat outside;
-  cv::bitwise_not(visible_mask, outside);
-  std::vector<float> fresh(global_background_.size(), 0.0f);
-  for (int y = 0; y < outside.rows; y += 2) {
-    const uchar* m = outside.ptr<uchar>(y);
+  for (int y = 0; y < visible_mask.rows; y += 2) {
+    const uchar* m = visible_mask.ptr<uchar>(y);
     const cv::Vec3b* c = first_frame.rgb.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < outside.cols; x += 2) {
-      if (m[x]) fresh[short_term_.Bin(c[x])] += 1.0f;
+    for (int x = 0; x < visible_mask.cols; x += 2) {
+      if (!m[x]) global_background_[short_term_.Bin(c[x])] += 1.0f;
     }
   }
-  Normalize(fresh);
-  global_background_ = fresh;
+  Normalize(global_background_);
 }
 
 std::vector<float> ColorDepthSegmenter::ForegroundHistogram(const cv::Mat& bgr, const cv::Mat& mask,

@@ -70,7 +70,7 @@ struct Setup {
       : asset(a), scene(asset), renderer(asset.mesh), camera(k) {}
   ColorDepthSegmenter Start(const Rigid3d& pose, uint64_t seed,
                             const ColorDepthSegmenterOptions& options = {}) {
-    first = scene.Render(pose, camera, Tof(), seed);
+    first = scene.Render(pose, camera, Tof(), seed, plane_gap);
     return ColorDepthSegmenter(first.frame, first.visible_mask, ViewInObj(pose), asset.info.diameter, options);
   }
   TestAsset asset;
@@ -78,6 +78,7 @@ struct Setup {
   MaskRenderer renderer;
   Intrinsics camera;
   TestView first;
+  double plane_gap = 0.25;  // wall behind the object's centre in Start, metres
 };
 
 /// `view`'s frame with the target's pixels showing the wall behind it (rendered without the
@@ -431,15 +432,20 @@ TEST_CASE("ColorDepthSegmenter timing", "[.][color_depth_segmenter_benchmark]") 
 // Not a test: IoU statistics of Propagate and Search over many random poses, to see the margins
 // of the contracts above. Run with "[color_depth_segmenter_benchmark]".
 TEST_CASE("ColorDepthSegmenter accuracy statistics", "[.][color_depth_segmenter_benchmark]") {
+  // The wall 25 cm behind the object's centre (depth separates it) and 7 cm behind (it touches
+  // the box's corners: colour must separate it).
+  for (const double plane_gap : {0.25, 0.07}) {
+  std::printf("wall %.2f m behind the object's centre\n", plane_gap);
   Rng rng(101);
   for (const TestAsset& asset : testing::ProceduralAssets()) {
     Setup setup(asset);
+    setup.plane_gap = plane_gap;
     std::vector<double> exact_iou, off_iou, search_iou;
     for (int trial = 0; trial < 40; ++trial) {
       const Rigid3d start = testing::RandomTestPose(rng);
       ColorDepthSegmenter segmenter = setup.Start(start, 1000 + trial);
       const Rigid3d truth = testing::Perturb(start, 10 * kDegree, 0.02, rng);
-      const TestView view = setup.scene.Render(truth, setup.camera, Tof(), 2000 + trial);
+      const TestView view = setup.scene.Render(truth, setup.camera, Tof(), 2000 + trial, plane_gap);
       const Rigid3d wrong = Offset(truth, 5 * kDegree, 0.01, rng);
       exact_iou.push_back(Iou(segmenter.Propagate(view.frame, setup.renderer.Render(truth, setup.camera),
                                                   ViewInObj(truth), 16.0).mask, view.visible_mask));
@@ -463,6 +469,7 @@ TEST_CASE("ColorDepthSegmenter accuracy statistics", "[.][color_depth_segmenter_
     };
     std::printf("%-13s exact %s | off 1cm/5deg %s | search %s\n", asset.name.c_str(), summary(exact_iou).c_str(),
                 summary(off_iou).c_str(), summary(search_iou).c_str());
+  }
   }
 }
 
