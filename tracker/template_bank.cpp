@@ -20,10 +20,12 @@ constexpr int kHistogramCells = 4;  // orientation histograms: kHistogramCells^2
 constexpr int kOrientationBins = 8;
 constexpr int kNormalBins = kOrientationBins + 1;  // + frontal
 constexpr int kMaxSamplesPerAxis = 4;  // source samples per crop pixel and axis, at most
-constexpr double kMaxRelief = 0.5;     // relief clipped to half the crop's side
-// A relief block whose norm is below this is kept small instead of being blown up to unit
-// length: a flat face seen frontally has almost no relief, and its noise carries no view.
-constexpr double kReliefNormFloor = 0.5;
+constexpr double kMaxRelief = 0.5;     // relief beyond half the crop's side is an outlier
+// A relief block whose norm is below this (every cell at 1/32 of the crop side) is kept small
+// instead of being blown up to unit length: a flat face seen frontally has almost no relief,
+// and its noise says nothing about the view.
+constexpr double kReliefNormFloor = 0.25;
+constexpr double kMinFacingCos = 0.4;  // depth blocks use surfaces within 66 degrees of facing
 constexpr double kTemplateFill = 0.6;         // of template_size, by the bounding sphere
 constexpr double kTemplateDistanceRadii = 8.0;
 
@@ -101,7 +103,8 @@ TemplateBankOptions TemplateBankOptions::FromJson(const nlohmann::json& json,
   const JsonReader reader(json, source);
   reader.ExpectObject();
   std::vector<std::string> known;
-  for (const auto& item : options.ToJson().items()) known.push_back(item.key());
+  const nlohmann::json defaults = options.ToJson();
+  for (const auto& item : defaults.items()) known.push_back(item.key());
   reader.RejectUnknownKeys(known);
   auto number = [&](const char* key, double& value) {
     if (reader.Has(key)) value = reader[key].Number();
@@ -188,18 +191,19 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
   }
 
   // Measured crop pixels as points in the compensated frame, whose z axis is the ray through
-  // the crop centre: an off-axis view then reads like the same view on the axis.
+  // the crop centre: an off-axis view then reads like the same view on the axis. Only crop
+  // pixels wholly inside the mask and mostly measured: depth sensors corrupt the silhouette's
+  // outer ring (flying pixels, the background read across the edge).
   const Eigen::Matrix3d compensation_t = ViewpointCompensation(intrinsics, center).transpose();
   std::vector<Eigen::Vector3d> points(pixels, Eigen::Vector3d::Zero());
   std::vector<char> valid(pixels, 0);
   std::vector<double> ranges;
   ranges.reserve(pixels);
+  const int all_samples = samples * samples;
   for (int row = 0; row < size; ++row) {
     for (int column = 0; column < size; ++column) {
       const int index = row * size + column;
-      // At least a quarter of a crop pixel's samples, so that edge pixels are not a single
-      // (often flying) sample.
-      if (depth_count[index] == 0 || 4 * depth_count[index] < samples * samples) continue;
+      if (coverage[index] < 1.0f - 0.5f * inverse_samples || 2 * depth_count[index] < all_samples) continue;
       const Eigen::Vector2d pixel(center.x() + ((column + 0.5) / size - 0.5) * side,
                                   center.y() + ((row + 0.5) / size - 0.5) * side);
       points[index] = compensation_t * intrinsics.BackProject(pixel, depth_sum[index] / depth_count[index]);
@@ -215,6 +219,30 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
   const double focal = 0.5 * (intrinsics.fx + intrinsics.fy);
   const double crop_metres = side * median_range / focal;   // the crop's side at the median depth
   const double pixel_metres = crop_metres / size;            // one crop pixel there
+  // Outliers: farther from the median than the object can reach, or off the local surface
+  // (the median of the 3 x 3 neighbourhood; a plane at up to 76 degrees passes).
+  std::vector<char> inlier(valid);
+  for (int row = 0; row < size; ++row) {
+    for (int column = 0; column < size; ++column) {
+      const int index = row * size + column;
+      if (!valid[index]) continue;
+      const double range = points[index].z();
+      if (std::abs(range - median_range) > kMaxRelief * crop_metres) {
+        inlier[index] = 0;
+        continue;
+      }
+      double neighbourhood[9];
+      int count = 0;
+      for (int r = std::max(row - 1, 0); r <= std::min(row + 1, size - 1); ++r) {
+        for (int c = std::max(column - 1, 0); c <= std::min(column + 1, size - 1); ++c) {
+          if (valid[r * size + c]) neighbourhood[count++] = points[r * size + c].z();
+        }
+      }
+      std::nth_element(neighbourhood, neighbourhood + count / 2, neighbourhood + count);
+      if (std::abs(range - neighbourhood[count / 2]) > 4.0 * pixel_metres) inlier[index] = 0;
+    }
+  }
+  valid.swap(inlier);
 
   Descriptor descriptor = Descriptor::Zero(DescriptorSize(options));
   float* silhouette = descriptor.data();
@@ -223,7 +251,6 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
   float* normals = relief + kPoolCells * kPoolCells;
   const int pool = size / kPoolCells, cell = size / kHistogramCells;
 
-  std::vector<int> relief_count(kPoolCells * kPoolCells, 0);
   for (int row = 0; row < size; ++row) {
     for (int column = 0; column < size; ++column) {
       const int index = row * size + column;
@@ -245,17 +272,11 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
       }
       if (!valid[index]) continue;
 
-      // Relief: range about the median, in crop sides.
-      relief[pool_index] += static_cast<float>(
-          std::clamp((points[index].z() - median_range) / crop_metres, -kMaxRelief, kMaxRelief));
-      ++relief_count[pool_index];
-
       // Normal from central (else one-sided) differences of neighbours on the same surface.
       auto neighbour = [&](int r, int c) -> const Eigen::Vector3d* {
         if (r < 0 || c < 0 || r >= size || c >= size || !valid[r * size + c]) return nullptr;
         const Eigen::Vector3d& p = points[r * size + c];
-        const double gap = std::abs(p.z() - points[index].z()) / std::max(std::abs(r - row) + std::abs(c - column), 1);
-        return gap < 4.0 * pixel_metres ? &p : nullptr;
+        return std::abs(p.z() - points[index].z()) < 4.0 * pixel_metres ? &p : nullptr;
       };
       const Eigen::Vector3d* left = neighbour(row, column - 1);
       const Eigen::Vector3d* right = neighbour(row, column + 1);
@@ -269,17 +290,23 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
       if (!(norm > 0.0)) continue;
       normal /= norm;
       if (normal.z() > 0.0) normal = -normal;
+      // Surfaces seen at grazing angles are left out of both depth blocks: real sensors lose
+      // them (docs/rendering.md: tof drops 90% beyond 75 degrees), renders keep them, and
+      // their relief spans the object's whole depth in a sliver of the silhouette.
+      if (-normal.z() < kMinFacingCos) continue;
       float* bins = normals + cell_index * kNormalBins;
       const double lateral = std::hypot(normal.x(), normal.y());
       if (lateral > 1e-6) AddOrientation(bins, std::atan2(normal.y(), normal.x()), lateral);
       bins[kOrientationBins] += static_cast<float>(-normal.z());
+
+      // Relief: range about the median, in crop sides.
+      relief[pool_index] += static_cast<float>((points[index].z() - median_range) / crop_metres);
     }
   }
   for (int i = 0; i < kPoolCells * kPoolCells; ++i) {
     silhouette[i] /= static_cast<float>(pool * pool);
-    if (relief_count[i]) relief[i] /= static_cast<float>(relief_count[i]);
+    relief[i] /= static_cast<float>(pool * pool);
   }
-  // The relief floor is relative to a block of all cells at a tenth of kMaxRelief.
   NormalizeBlock(silhouette, kPoolCells * kPoolCells, options.silhouette_weight, 0.0);
   NormalizeBlock(contour, kHistogramCells * kHistogramCells * kOrientationBins, options.contour_weight, 0.0);
   NormalizeBlock(relief, kPoolCells * kPoolCells, options.relief_weight, kReliefNormFloor);
@@ -335,13 +362,11 @@ TemplateBank TemplateBank::BuildOffline(const Mesh& mesh, const Intrinsics& intr
       const double a10 = sn * camera.fy / camera.fx, a11 = c;
       const cv::Matx23d warp(a00, a01, camera.cx - a00 * camera.cx - a01 * camera.cy,
                              a10, a11, camera.cy - a10 * camera.cx - a11 * camera.cy);
-      if (s == 0) {
-        rotated = depth;
-      } else {
-        cv::warpAffine(depth, rotated, warp, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0.0);
-      }
-      cv::compare(rotated, 0.0, mask, cv::CMP_GT);
-      bank.descriptors_.push_back(ComputeDescriptor(mask, rotated, camera, options));
+      // `rotated` must not share `depth`'s pixels: each copy is warped from the render.
+      if (s > 0) cv::warpAffine(depth, rotated, warp, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0.0);
+      const cv::Mat& image = s > 0 ? rotated : depth;
+      cv::compare(image, 0.0, mask, cv::CMP_GT);
+      bank.descriptors_.push_back(ComputeDescriptor(mask, image, camera, options));
       bank.rotations_.push_back(inplane * cam_from_obj.rotation);
       bank.ages_.push_back(bank.clock_++);
     }

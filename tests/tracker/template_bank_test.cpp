@@ -226,6 +226,7 @@ TEST_CASE("The offline bank covers the sphere and each template retrieves its ow
     cv::Mat mask;
     cv::compare(depth, 0.0, mask, cv::CMP_GT);
     const Descriptor query = ComputeDescriptor(mask, depth, k, options);
+    INFO("entry " << index << ", in-plane step " << index % options.offline_inplane_steps);
     CHECK(query.dot(bank.descriptor(index)) > 0.95);
     const std::vector<TemplateMatch> top = bank.TopK(query, 1);
     REQUIRE(top.size() == 1);
@@ -362,8 +363,10 @@ TEST_CASE("Template bank timings and retrieval accuracy", "[.template_bank_bench
   const TemplateBank& bank = BoxBank();
   Rng rng(99);
   const int trials = 200;
-  int top1 = 0, top5 = 0, top5_uncompensated = 0;
+  const double threshold = 30.0 * M_PI / 180.0, strict = 15.0 * M_PI / 180.0;
+  int top1 = 0, top5 = 0, top5_uncompensated = 0, top5_strict = 0, top5_strict_uncompensated = 0;
   double descriptor_ms = 0.0, topk_ms = 0.0;
+  std::vector<double> top1_errors;
   for (int trial = 0; trial < trials; ++trial) {
     const Eigen::Vector2d pixel(k.cx + rng.Uniform(-90.0, 90.0), k.cy + rng.Uniform(-50.0, 50.0));
     const Rigid3d cam_from_obj(rng.UniformRotation(), k.BackProject(pixel, rng.Uniform(0.45, 0.6)));
@@ -379,18 +382,29 @@ TEST_CASE("Template bank timings and retrieval accuracy", "[.template_bank_bench
     double best = M_PI, best_uncompensated = M_PI;
     for (size_t i = 0; i < matches.size(); ++i) {
       const double error = BoxRotationError(compensation * matches[i].rotation, cam_from_obj.rotation);
-      if (i == 0) top1 += error < 30.0 * M_PI / 180.0;
+      if (i == 0) top1_errors.push_back(error * 180.0 / M_PI);
       best = std::min(best, error);
       best_uncompensated =
           std::min(best_uncompensated, BoxRotationError(matches[i].rotation, cam_from_obj.rotation));
     }
-    top5 += best < 30.0 * M_PI / 180.0;
-    top5_uncompensated += best_uncompensated < 30.0 * M_PI / 180.0;
+    top1 += top1_errors.back() < 30.0;
+    top5 += best < threshold;
+    top5_uncompensated += best_uncompensated < threshold;
+    top5_strict += best < strict;
+    top5_strict_uncompensated += best_uncompensated < strict;
+    if (best >= threshold) {
+      std::printf("  miss: top-1 similarity %.3f, top-1 error %.0f deg, best of 5 %.0f deg, %.0f px off axis\n",
+                  matches[0].similarity, top1_errors.back(), best * 180.0 / M_PI,
+                  (pixel - Eigen::Vector2d(k.cx, k.cy)).norm());
+    }
   }
+  std::sort(top1_errors.begin(), top1_errors.end());
   std::printf("ComputeDescriptor: %.3f ms mean; TopK(5) over %zu: %.3f ms mean\n", descriptor_ms / trials,
               bank.size(), topk_ms / trials);
-  std::printf("within 30 deg over %d tof views: top-1 %d, top-5 %d, top-5 uncompensated %d\n", trials, top1,
-              top5, top5_uncompensated);
+  std::printf("%d tof views: top-1 within 30 deg %d, top-5 within 30 deg %d (uncompensated %d), "
+              "within 15 deg %d (uncompensated %d); top-1 error median %.1f deg, p90 %.1f deg\n",
+              trials, top1, top5, top5_uncompensated, top5_strict, top5_strict_uncompensated,
+              top1_errors[trials / 2], top1_errors[trials * 9 / 10]);
 }
 
 }  // namespace
