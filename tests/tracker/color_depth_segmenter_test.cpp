@@ -47,13 +47,30 @@ SensorModel Tof() {
   return sensor;
 }
 
+/// A colour of the most common 16^3 bin under `mask`: the target's typical colour.
+cv::Scalar MostCommonColour(const cv::Mat& bgr, const cv::Mat& mask) {
+  std::vector<int> count(4096, 0);
+  std::vector<cv::Vec3b> example(4096);
+  for (int y = 0; y < bgr.rows; ++y) {
+    for (int x = 0; x < bgr.cols; ++x) {
+      if (!mask.at<uchar>(y, x)) continue;
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(y, x);
+      const int bin = ((c[0] >> 4) << 8) | ((c[1] >> 4) << 4) | (c[2] >> 4);
+      ++count[bin];
+      example[bin] = c;
+    }
+  }
+  const cv::Vec3b c = example[std::max_element(count.begin(), count.end()) - count.begin()];
+  return cv::Scalar(c[0], c[1], c[2]);
+}
+
 /// An asset, its scene and a mask renderer, and a segmenter started on a first frame.
 struct Setup {
   explicit Setup(const TestAsset& a, const Intrinsics& k = testing::TestIntrinsics())
       : asset(a), scene(asset), renderer(asset.mesh), camera(k) {}
   ColorDepthSegmenter Start(const Rigid3d& pose, uint64_t seed,
                             const ColorDepthSegmenterOptions& options = {}) {
-    first = scene.Render(pose, camera, Tof(), seed);
+    first = scene.Render(pose, camera, Tof(), seed, plane_gap);
     return ColorDepthSegmenter(first.frame, first.visible_mask, ViewInObj(pose), asset.info.diameter, options);
   }
   TestAsset asset;
@@ -61,7 +78,19 @@ struct Setup {
   MaskRenderer renderer;
   Intrinsics camera;
   TestView first;
+  double plane_gap = 0.25;  // wall behind the object's centre in Start, metres
 };
+
+/// `view`'s frame with the target's pixels showing the wall behind it (rendered without the
+/// target); the depth is kept.
+Frame Camouflaged(Setup& setup, const TestView& view) {
+  const Rigid3d away(Eigen::Matrix3d::Identity(), {5.0, 0.0, view.cam_from_obj.translation.z()});
+  const TestView wall = setup.scene.Render(away, setup.camera, Tof(), 99);
+  Frame frame = view.frame;
+  frame.rgb = view.frame.rgb.clone();
+  wall.frame.rgb.copyTo(frame.rgb, view.visible_mask);
+  return frame;
+}
 
 TEST_CASE("ColorDepthSegmenter propagates the visible mask from a true or slightly wrong prediction",
           "[color_depth_segmenter]") {
@@ -101,21 +130,22 @@ TEST_CASE("ColorDepthSegmenter excludes an occluder nearer than the predicted su
   const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 2);
   const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
 
-  // A patch over the left third of the object, painted in the object's own mean colour, so that
-  // only depth can tell it apart; placed 10 cm in front of the object.
+  // A patch over the left third of the object and the wall beside it, all in the target's
+  // colours (its own pixels, the wall painted in its most common colour) so that only depth
+  // can tell it apart; placed 10 cm in front of the object.
   const cv::Rect box = cv::boundingRect(view.visible_mask);
   const cv::Rect patch(box.x - 4, box.y - 4, box.width / 3 + 4, box.height + 8);
-  const cv::Scalar object_colour = cv::mean(view.frame.rgb, view.visible_mask);
   const float object_depth = static_cast<float>(cv::mean(view.frame.depth, view.visible_mask)[0]);
   cv::Mat patch_mask = cv::Mat::zeros(view.visible_mask.size(), CV_8U);
   patch_mask(patch).setTo(255);
-  cv::Mat visible_patch;
+  cv::Mat visible_patch, wall_patch;
   cv::bitwise_and(patch_mask, view.visible_mask, visible_patch);
+  cv::bitwise_and(patch_mask, ~view.visible_mask, wall_patch);
   REQUIRE(cv::countNonZero(visible_patch) > 200);
 
   Frame painted = view.frame;
   painted.rgb = view.frame.rgb.clone();
-  painted.rgb(patch).setTo(object_colour);
+  painted.rgb.setTo(MostCommonColour(view.frame.rgb, view.visible_mask), wall_patch);
   Frame occluded = painted;
   occluded.depth = view.frame.depth.clone();
   occluded.depth(patch).setTo(object_depth - 0.10f);
@@ -128,12 +158,35 @@ TEST_CASE("ColorDepthSegmenter excludes an occluder nearer than the predicted su
   cv::bitwise_and(view.visible_mask, ~patch_mask, unoccluded);
   CHECK(Iou(with_occluder.mask, unoccluded) > 0.8);
 
-  // Control: the same paint at the object's depth is target-like and kept, so it is the depth
-  // test that excludes the occluder.
+  // Control: at the object's depth the same pixels are kept, so it is the depth test that
+  // excludes the occluder.
   const Segmentation without_occluder = segmenter.Propagate(painted, predicted, ViewInObj(pose), 16.0);
   cv::Mat kept;
   cv::bitwise_and(without_occluder.mask, visible_patch, kept);
   CHECK(cv::countNonZero(kept) > 0.8 * cv::countNonZero(visible_patch));
+}
+
+TEST_CASE("ColorDepthSegmenter keeps only the regions connected to the prediction", "[color_depth_segmenter]") {
+  // A target-coloured blob at the target's depth inside the search window but apart from the
+  // predicted silhouette (a distractor, or a part of the image the prior does not explain).
+  Setup setup(testing::ProceduralAssets()[2]);
+  Rng rng(6);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  ColorDepthSegmenter segmenter = setup.Start(pose, 3);
+  const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 4);
+  const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
+  const cv::Rect box = cv::boundingRect(view.visible_mask);
+  const cv::Rect blob(box.x + box.width + 8, box.y + box.height / 2 - 5, 10, 10);
+  Frame frame = view.frame;
+  frame.rgb = view.frame.rgb.clone();
+  frame.depth = view.frame.depth.clone();
+  frame.rgb(blob).setTo(MostCommonColour(view.frame.rgb, view.visible_mask));
+  frame.depth(blob).setTo(cv::mean(view.frame.depth, view.visible_mask)[0]);
+  const double margin = 24.0;
+  const Segmentation s = segmenter.Propagate(frame, predicted, ViewInObj(pose), margin);
+  REQUIRE(s.roi.contains(blob.br()));
+  CHECK(cv::countNonZero(s.mask(blob)) == 0);
+  CHECK(Iou(s.mask, view.visible_mask) > 0.85);
 }
 
 TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target looks like the background",
@@ -142,14 +195,7 @@ TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target
   // without the target), its depth stays. The segmenter starts on a camouflaged first frame too,
   // so that its memory holds the background's colours as the target's.
   Setup setup(testing::ProceduralAssets()[0]);
-  auto camouflage = [&](const TestView& view) {
-    const Rigid3d away(Eigen::Matrix3d::Identity(), {5.0, 0.0, view.cam_from_obj.translation.z()});
-    const TestView wall = setup.scene.Render(away, setup.camera, Tof(), 99);
-    Frame frame = view.frame;
-    frame.rgb = view.frame.rgb.clone();
-    wall.frame.rgb.copyTo(frame.rgb, view.visible_mask);
-    return frame;
-  };
+  auto camouflage = [&](const TestView& view) { return Camouflaged(setup, view); };
   Rng rng(21);
   for (int trial = 0; trial < 3; ++trial) {
     const Rigid3d pose = testing::RandomTestPose(rng);
@@ -170,6 +216,22 @@ TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target
     }
     CHECK(a.entropy + 0.2 < b.entropy);
   }
+}
+
+TEST_CASE("ColorDepthSegmenter falls back on the predicted silhouette without colour or depth evidence",
+          "[color_depth_segmenter]") {
+  Setup setup(testing::ProceduralAssets()[3]);
+  Rng rng(12);
+  const Rigid3d pose = testing::RandomTestPose(rng);
+  const TestView first = setup.scene.Render(pose, setup.camera, Tof(), 70);
+  ColorDepthSegmenter segmenter(Camouflaged(setup, first), first.visible_mask, ViewInObj(pose), setup.asset.info.diameter);
+  const TestView view = setup.scene.Render(pose, setup.camera, Tof(), 71);
+  Frame frame = Camouflaged(setup, view);
+  frame.depth = cv::Mat::zeros(frame.depth.size(), CV_32F);  // no depth measured
+  const Segmentation s = segmenter.Propagate(frame, setup.renderer.Render(pose, setup.camera), ViewInObj(pose), 16.0);
+  INFO("IoU " << Iou(s.mask, view.visible_mask) << " H " << s.entropy);
+  CHECK(Iou(s.mask, view.visible_mask) > 0.8);
+  CHECK(s.entropy > 0.8);  // and says that it saw nothing to support it
 }
 
 TEST_CASE("ColorDepthSegmenter gives an empty mask for an empty prediction", "[color_depth_segmenter]") {
@@ -310,9 +372,11 @@ TEST_CASE("ColorDepthSegmenterOptions reject unknown keys and bad values", "[col
   CHECK_THROWS_AS(setup.Start(testing::RandomTestPose(rng), 1, bad), InputError);
 }
 
-// Not a test: the Propagate timing on a 640x480 frame with a ~100 px object. Run with
+// Not a test: timings on a 640x480 frame with a ~100 px object, one thread. Each Propagate
+// follows a WriteShortTerm, as in tracking, so it pays for rebuilding its colour lookup table.
+// Run with
 //   build/tests/rrbench_tracker_tests "[color_depth_segmenter_benchmark]"
-TEST_CASE("ColorDepthSegmenter Propagate timing", "[.][color_depth_segmenter_benchmark]") {
+TEST_CASE("ColorDepthSegmenter timing", "[.][color_depth_segmenter_benchmark]") {
   const TestAsset asset = testing::ProceduralAssets()[0];
   Setup setup(asset, testing::TestIntrinsics(640, 480, 520.0));
   Rng rng(2);
@@ -322,19 +386,91 @@ TEST_CASE("ColorDepthSegmenter Propagate timing", "[.][color_depth_segmenter_ben
   const TestView view = setup.scene.Render(next, setup.camera, Tof(), 2);
   const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
   const cv::Rect box = cv::boundingRect(view.visible_mask);
-  std::vector<double> milliseconds;
-  double iou = 0.0;
-  for (int i = 0; i < 300; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    const Segmentation s = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), 0.25 * std::max(box.width, box.height));
-    milliseconds.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    iou = Iou(s.mask, view.visible_mask);
+  const int size = std::max(box.width, box.height);
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  };
+  auto report = [](const char* what, std::vector<double> ms) {
+    std::sort(ms.begin(), ms.end());
+    std::printf("%-44s median %.3f ms, p10 %.3f, p90 %.3f\n", what, ms[ms.size() / 2], ms[ms.size() / 10],
+                ms[ms.size() * 9 / 10]);
+  };
+  std::printf("640x480 frame, object %dx%d px\n", box.width, box.height);
+  for (const double margin_fraction : {0.25, 0.5, 1.0}) {
+    std::vector<double> propagate, write;
+    double iou = 0.0;
+    for (int i = 0; i < 300; ++i) {
+      auto start = Clock::now();
+      const Segmentation s = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), margin_fraction * size);
+      propagate.push_back(since(start));
+      start = Clock::now();
+      segmenter.WriteShortTerm(view.frame, s);
+      write.push_back(since(start));
+      iou = Iou(s.mask, view.visible_mask);
+    }
+    char what[64];
+    std::snprintf(what, sizeof(what), "Propagate, margin %.2f x size (IoU %.3f)", margin_fraction, iou);
+    report(what, propagate);
+    if (margin_fraction == 0.25) report("WriteShortTerm", write);
+    CHECK(iou > 0.7);
   }
-  std::sort(milliseconds.begin(), milliseconds.end());
-  std::printf("Propagate 640x480, object %dx%d px: median %.3f ms, p10 %.3f, p90 %.3f (IoU %.3f)\n", box.width,
-              box.height, milliseconds[milliseconds.size() / 2], milliseconds[milliseconds.size() / 10],
-              milliseconds[milliseconds.size() * 9 / 10], iou);
-  CHECK(iou > 0.7);
+  std::vector<double> search, write_long;
+  for (int i = 0; i < 100; ++i) {
+    auto start = Clock::now();
+    const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
+    search.push_back(since(start));
+    CHECK_FALSE(candidates.empty());
+    start = Clock::now();
+    segmenter.WriteLongTerm(view.frame, view.visible_mask, ViewInObj(next));
+    write_long.push_back(since(start));
+  }
+  report("Search (whole frame at 1/4)", search);
+  report("WriteLongTerm", write_long);
+}
+
+// Not a test: IoU statistics of Propagate and Search over many random poses, to see the margins
+// of the contracts above. Run with "[color_depth_segmenter_benchmark]".
+TEST_CASE("ColorDepthSegmenter accuracy statistics", "[.][color_depth_segmenter_benchmark]") {
+  // The wall 25 cm behind the object's centre (depth separates it) and 7 cm behind (it touches
+  // the box's corners: colour must separate it).
+  for (const double plane_gap : {0.25, 0.07}) {
+  std::printf("wall %.2f m behind the object's centre\n", plane_gap);
+  Rng rng(101);
+  for (const TestAsset& asset : testing::ProceduralAssets()) {
+    Setup setup(asset);
+    setup.plane_gap = plane_gap;
+    std::vector<double> exact_iou, off_iou, search_iou;
+    for (int trial = 0; trial < 40; ++trial) {
+      const Rigid3d start = testing::RandomTestPose(rng);
+      ColorDepthSegmenter segmenter = setup.Start(start, 1000 + trial);
+      const Rigid3d truth = testing::Perturb(start, 10 * kDegree, 0.02, rng);
+      const TestView view = setup.scene.Render(truth, setup.camera, Tof(), 2000 + trial, plane_gap);
+      const Rigid3d wrong = Offset(truth, 5 * kDegree, 0.01, rng);
+      exact_iou.push_back(Iou(segmenter.Propagate(view.frame, setup.renderer.Render(truth, setup.camera),
+                                                  ViewInObj(truth), 16.0).mask, view.visible_mask));
+      off_iou.push_back(Iou(segmenter.Propagate(view.frame, setup.renderer.Render(wrong, setup.camera),
+                                                ViewInObj(wrong), 16.0).mask, view.visible_mask));
+      const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
+      search_iou.push_back(candidates.empty() ? 0.0 : Iou(candidates[0].mask, view.visible_mask));
+      if (search_iou.back() < 0.5) {
+        std::fprintf(stderr, "  %s trial %d: Search gave %zu candidates:", asset.name.c_str(), trial, candidates.size());
+        for (const Segmentation& c : candidates) {
+          std::fprintf(stderr, " (area %d, IoU %.2f, likelihood %.2f)", c.area, Iou(c.mask, view.visible_mask), c.likelihood);
+        }
+        std::fprintf(stderr, ", visible area %d\n", cv::countNonZero(view.visible_mask));
+      }
+    }
+    auto summary = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      char text[96];
+      std::snprintf(text, sizeof(text), "min %.3f p10 %.3f median %.3f", v.front(), v[v.size() / 10], v[v.size() / 2]);
+      return std::string(text);
+    };
+    std::printf("%-13s exact %s | off 1cm/5deg %s | search %s\n", asset.name.c_str(), summary(exact_iou).c_str(),
+                summary(off_iou).c_str(), summary(search_iou).c_str());
+  }
+  }
 }
 
 }  // namespace
