@@ -52,18 +52,33 @@ struct TemplateBankOptions {
 /// comparable; L2-normalised, compared by cosine similarity (a dot product).
 using Descriptor = Eigen::VectorXf;
 
-/// Number of values of a non-empty descriptor for `options` (400 for crop_size 32: 64
-/// silhouette + 128 contour + 64 relief + 144 normal values).
+/// Number of values of a non-empty descriptor: 400 (64 silhouette + 128 contour + 64 relief
+/// + 144 normal values; the cell grids are fixed, crop_size sets the resolution they pool).
 int DescriptorSize(const TemplateBankOptions& options);
 
 /// The descriptor of the observation selected by `mask` (CV_8U, nonzero = object, the size
-/// of `intrinsics`) in `depth` (CV_32F metres, 0 = no measurement, same size; may be empty:
-/// the depth blocks are then zero). The crop is the mask's bounding square, padded by
-/// crop_padding; depth pixels outside the mask or 0 are ignored. The intrinsics give the
-/// metric size of the crop (relief is normalised by it) and the viewing ray through the
-/// crop centre: depth normals and relief are expressed in the frame turned by
-/// ViewpointCompensation onto that ray, so an object off the optical axis describes like the
-/// same view of it on the axis. An empty mask gives an empty descriptor. Deterministic.
+/// of `intrinsics`) in `depth` (CV_32F metres along the optical axis, 0 = no measurement,
+/// same size; may be empty: the depth blocks are then zero).
+///
+/// The crop is the mask's bounding square about its box centre, padded by crop_padding on
+/// each side, resampled to crop_size^2 (mask coverage and mean measured depth per crop pixel).
+/// Blocks, each L2-normalised then scaled by its weight, the whole vector L2-normalised:
+///  - silhouette: mean coverage in 8 x 8 cells;
+///  - contour: coverage-gradient orientations (8 bins over 360 degrees, magnitude-weighted,
+///    linear between bins) in 4 x 4 cells;
+///  - depth normals: (n_x, n_y) direction in 8 bins weighted by its length, plus a frontal bin
+///    weighted by |n_z|, in 4 x 4 cells (LINEMOD-like);
+///  - relief: depth along the compensated axis (below) minus its median over the mask, in
+///    units of the crop's metric side, averaged over the crop pixels of 8 x 8 cells (unused
+///    ones count 0); a block of little relief is not blown up to unit length (a norm floor).
+/// The depth blocks use crop pixels wholly inside the mask with at least half their samples
+/// measured, no farther from the median than half the crop side, on the local surface (3 x 3
+/// median), seen within 66 degrees of facing: sensors lose or corrupt the rest (edges, grazing
+/// faces), renders do not. Points are expressed in the frame ViewpointCompensation turns onto
+/// the ray through the crop centre, so an object off the optical axis describes like the same
+/// view of it on the axis. The intrinsics give that ray and the crop's metric size.
+///
+/// An empty mask gives an empty descriptor. Deterministic; about 0.06 ms on one core.
 /// Throws std::invalid_argument for images of the wrong type or size.
 Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
                              const Intrinsics& intrinsics, const TemplateBankOptions& options);

@@ -398,6 +398,28 @@ TEST_CASE("Template bank timings and retrieval accuracy", "[.template_bank_bench
                   (pixel - Eigen::Vector2d(k.cx, k.cy)).norm());
     }
   }
+  // Occlusion: the mask cut by a vertical edge from the left until `fraction` of it is gone.
+  for (const double fraction : {0.2, 0.4}) {
+    int found = 0;
+    Rng occlusion_rng(99);
+    for (int trial = 0; trial < trials; ++trial) {
+      const Eigen::Vector2d pixel(k.cx + occlusion_rng.Uniform(-90.0, 90.0), k.cy + occlusion_rng.Uniform(-50.0, 50.0));
+      const Rigid3d cam_from_obj(occlusion_rng.UniformRotation(), k.BackProject(pixel, occlusion_rng.Uniform(0.45, 0.6)));
+      TestView view = scene.Render(cam_from_obj, k, Tof(), 1000 + trial);
+      const int total = cv::countNonZero(view.visible_mask);
+      for (int column = 0; column < k.width && cv::countNonZero(view.visible_mask) > (1.0 - fraction) * total; ++column) {
+        view.visible_mask.col(column).setTo(0);
+      }
+      const Descriptor query = ObservedDescriptor(view, options);
+      const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskCenter(view.visible_mask));
+      double best = M_PI;
+      for (const TemplateMatch& match : bank.TopK(query, 5)) {
+        best = std::min(best, BoxRotationError(compensation * match.rotation, cam_from_obj.rotation));
+      }
+      found += best < threshold;
+    }
+    std::printf("%.0f%% of the mask cut off: top-5 within 30 deg %d of %d\n", 100 * fraction, found, trials);
+  }
   std::sort(top1_errors.begin(), top1_errors.end());
   std::printf("ComputeDescriptor: %.3f ms mean; TopK(5) over %zu: %.3f ms mean\n", descriptor_ms / trials,
               bank.size(), topk_ms / trials);
