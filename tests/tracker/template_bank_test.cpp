@@ -242,7 +242,7 @@ TEST_CASE("Offline retrieval with viewpoint compensation finds tof-sensor views 
   TestScene scene(TexturedBox());
   Rng rng(2024);
   const int trials = 30;
-  int found = 0;
+  int found = 0, strict = 0, strict_uncompensated = 0;
   for (int trial = 0; trial < trials; ++trial) {
     // Random rotation, 0.45 to 0.6 m away, up to 19 degrees off the optical axis.
     const Eigen::Vector2d pixel(k.cx + rng.Uniform(-90.0, 90.0), k.cy + rng.Uniform(-50.0, 50.0));
@@ -250,14 +250,20 @@ TEST_CASE("Offline retrieval with viewpoint compensation finds tof-sensor views 
     const TestView view = scene.Render(cam_from_obj, k, Tof(), 100 + trial);
     const Descriptor query = ObservedDescriptor(view, bank.options());
     const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskCenter(view.visible_mask));
-    double best = M_PI;
+    double best = M_PI, best_uncompensated = M_PI;
     for (const TemplateMatch& match : bank.TopK(query, 5)) {
       best = std::min(best, BoxRotationError(compensation * match.rotation, cam_from_obj.rotation));
+      best_uncompensated = std::min(best_uncompensated, BoxRotationError(match.rotation, cam_from_obj.rotation));
     }
     found += best < 30.0 * M_PI / 180.0;
+    strict += best < 15.0 * M_PI / 180.0;
+    strict_uncompensated += best_uncompensated < 15.0 * M_PI / 180.0;
   }
-  INFO(found << " of " << trials << " within 30 degrees");
+  INFO(found << " of " << trials << " within 30 degrees; within 15 degrees " << strict
+              << ", without compensation " << strict_uncompensated);
   CHECK(found >= 24);
+  // Compensation turns the right way: it brings more candidates close than it takes away.
+  CHECK(strict >= strict_uncompensated + 3);
 }
 
 TEST_CASE("TopK sorts by similarity, ties by index", "[template_bank]") {
