@@ -126,6 +126,31 @@ std::vector<int> JsonReader::Ints() const {
   return numbers;
 }
 
+void JsonReader::RejectKeysNotIn(const nlohmann::json& defaults) const {
+  std::vector<std::string> allowed;
+  for (const auto& item : defaults.items()) allowed.push_back(item.key());
+  RejectUnknownKeys(allowed);
+}
+
+void JsonReader::Read(const std::string& key, double& value) const {
+  if (Has(key)) value = (*this)[key].Number();
+}
+void JsonReader::Read(const std::string& key, int& value) const {
+  if (Has(key)) value = (*this)[key].Int();
+}
+void JsonReader::Read(const std::string& key, uint64_t& value) const {
+  if (Has(key)) value = (*this)[key].UInt64();
+}
+void JsonReader::Read(const std::string& key, bool& value) const {
+  if (Has(key)) value = (*this)[key].Bool();
+}
+void JsonReader::Read(const std::string& key, std::vector<double>& value) const {
+  if (Has(key)) value = (*this)[key].Numbers();
+}
+void JsonReader::Read(const std::string& key, std::vector<int>& value) const {
+  if (Has(key)) value = (*this)[key].Ints();
+}
+
 void JsonReader::RejectUnknownKeys(const std::vector<std::string>& allowed) const {
   ExpectObject();
   for (const auto& item : value_->items()) {

@@ -48,6 +48,17 @@ class JsonReader {
 
   /// Throws for any member of this object not in `allowed`.
   void RejectUnknownKeys(const std::vector<std::string>& allowed) const;
+  /// Throws for any member of this object that `defaults` (an options struct's ToJson()) lacks.
+  void RejectKeysNotIn(const nlohmann::json& defaults) const;
+
+  /// Reads member `key` into `value` when it is present and keeps `value` otherwise: the
+  /// options-struct idiom "the keys given, over the defaults".
+  void Read(const std::string& key, double& value) const;
+  void Read(const std::string& key, int& value) const;
+  void Read(const std::string& key, uint64_t& value) const;
+  void Read(const std::string& key, bool& value) const;
+  void Read(const std::string& key, std::vector<double>& value) const;
+  void Read(const std::string& key, std::vector<int>& value) const;
   /// Throws with this location and the expectation.
   [[noreturn]] void Fail(const std::string& expected) const;
 

@@ -26,8 +26,8 @@ MaskRendererOptions MaskRendererOptions::FromJson(const nlohmann::json& json,
   reader.ExpectObject();
   reader.RejectUnknownKeys({"scale", "margin_px"});
   MaskRendererOptions options;
-  if (reader.Has("scale")) options.scale = reader["scale"].Number();
-  if (reader.Has("margin_px")) options.margin_px = reader["margin_px"].Int();
+  reader.Read("scale", options.scale);
+  reader.Read("margin_px", options.margin_px);
   options.Check(source);
   return options;
 }

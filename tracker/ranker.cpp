@@ -33,19 +33,14 @@ RankerOptions RankerOptions::FromJson(const nlohmann::json& json, const std::str
   reader.ExpectObject();
   RankerOptions options;
   const nlohmann::json defaults = options.ToJson();
-  std::vector<std::string> known;
-  for (const auto& item : defaults.items()) known.push_back(item.key());
-  reader.RejectUnknownKeys(known);
-  auto number = [&](const char* key, double& value) {
-    if (reader.Has(key)) value = reader[key].Number();
-  };
-  number("inlier_fraction_of_diameter", options.inlier_fraction_of_diameter);
-  number("occlusion_delta", options.occlusion_delta);
-  number("bias", options.bias);
-  number("weight_inliers", options.weight_inliers);
-  number("weight_free_space", options.weight_free_space);
-  number("weight_silhouette", options.weight_silhouette);
-  number("weight_color", options.weight_color);
+  reader.RejectKeysNotIn(options.ToJson());
+  reader.Read("inlier_fraction_of_diameter", options.inlier_fraction_of_diameter);
+  reader.Read("occlusion_delta", options.occlusion_delta);
+  reader.Read("bias", options.bias);
+  reader.Read("weight_inliers", options.weight_inliers);
+  reader.Read("weight_free_space", options.weight_free_space);
+  reader.Read("weight_silhouette", options.weight_silhouette);
+  reader.Read("weight_color", options.weight_color);
   options.Check(source);
   return options;
 }

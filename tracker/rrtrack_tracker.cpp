@@ -183,6 +183,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"recovery_masks", recovery_masks},
           {"fallback_k", fallback_k},
           {"max_recovery_shift_diameters", max_recovery_shift_diameters},
+          {"local_hypothesis", local_hypothesis},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
 }
@@ -191,10 +192,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   RRTrackOptions options;
   const JsonReader reader(json, source);
   reader.ExpectObject();
-  std::vector<std::string> known;
-  const nlohmann::json defaults = options.ToJson();  // items() must not outlive its object
-  for (const auto& item : defaults.items()) known.push_back(item.key());
-  reader.RejectUnknownKeys(known);
+  reader.RejectKeysNotIn(options.ToJson());
   auto part = [&](const char* key) { return json.at(key); };
   auto where = [&](const char* key) { return source + ": " + key; };
   if (reader.Has("viewpoint_model")) {
@@ -211,25 +209,16 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   if (reader.Has("template_bank")) {
     options.template_bank = TemplateBankOptions::FromJson(part("template_bank"), where("template_bank"));
   }
-  auto boolean = [&](const char* key, bool& value) {
-    if (reader.Has(key)) value = reader[key].Bool();
-  };
-  auto integer = [&](const char* key, int& value) {
-    if (reader.Has(key)) value = reader[key].Int();
-  };
-  auto number = [&](const char* key, double& value) {
-    if (reader.Has(key)) value = reader[key].Number();
-  };
   auto rule = [&](const char* key, ThresholdRule& value) {
     if (reader.Has(key)) value = ThresholdRule::FromJson(part(key), where(key), value);
   };
-  boolean("use_recovery", options.use_recovery);
-  boolean("use_memory_gates", options.use_memory_gates);
-  integer("ungated_write_interval", options.ungated_write_interval);
-  boolean("use_adaptive_thresholds", options.use_adaptive_thresholds);
-  boolean("use_snap", options.use_snap);
-  number("statistics_rate", options.statistics_rate);
-  integer("statistics_warmup", options.statistics_warmup);
+  reader.Read("use_recovery", options.use_recovery);
+  reader.Read("use_memory_gates", options.use_memory_gates);
+  reader.Read("ungated_write_interval", options.ungated_write_interval);
+  reader.Read("use_adaptive_thresholds", options.use_adaptive_thresholds);
+  reader.Read("use_snap", options.use_snap);
+  reader.Read("statistics_rate", options.statistics_rate);
+  reader.Read("statistics_warmup", options.statistics_warmup);
   rule("precision_track", options.precision_track);
   rule("precision_floor", options.precision_floor);
   rule("precision_stagnation", options.precision_stagnation);
@@ -242,19 +231,20 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   rule("similarity_offline", options.similarity_offline);
   rule("similarity_online", options.similarity_online);
   rule("support_accept", options.support_accept);
-  number("snap_min_area_px", options.snap_min_area_px);
-  number("lost_min_area_px", options.lost_min_area_px);
-  integer("stagnation_window", options.stagnation_window);
-  number("stagnation_rotation_deg", options.stagnation_rotation_deg);
-  number("stagnation_translation_diameters", options.stagnation_translation_diameters);
-  number("velocity_gain", options.velocity_gain);
-  number("min_search_margin_px", options.min_search_margin_px);
-  integer("retrieval_k", options.retrieval_k);
-  integer("recovery_masks", options.recovery_masks);
-  integer("fallback_k", options.fallback_k);
-  number("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
-  integer("bank_write_interval", options.bank_write_interval);
-  integer("similarity_probe_interval", options.similarity_probe_interval);
+  reader.Read("snap_min_area_px", options.snap_min_area_px);
+  reader.Read("lost_min_area_px", options.lost_min_area_px);
+  reader.Read("stagnation_window", options.stagnation_window);
+  reader.Read("stagnation_rotation_deg", options.stagnation_rotation_deg);
+  reader.Read("stagnation_translation_diameters", options.stagnation_translation_diameters);
+  reader.Read("velocity_gain", options.velocity_gain);
+  reader.Read("min_search_margin_px", options.min_search_margin_px);
+  reader.Read("retrieval_k", options.retrieval_k);
+  reader.Read("recovery_masks", options.recovery_masks);
+  reader.Read("fallback_k", options.fallback_k);
+  reader.Read("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
+  reader.Read("local_hypothesis", options.local_hypothesis);
+  reader.Read("bank_write_interval", options.bank_write_interval);
+  reader.Read("similarity_probe_interval", options.similarity_probe_interval);
   options.Check(source);
   return options;
 }
@@ -550,12 +540,29 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     if (candidates.empty()) candidates = offline_bank_->TopK(descriptor, options_.fallback_k);
     Charge(result.module_ms, "retrieval", start);
 
+    // The local hypothesis: the last pose before the loss, refined against this frame. A loss
+    // declared under a passing occlusion is taken back as soon as the pose explains the mask.
+    if (options_.local_hypothesis) {
+      Hypothesis hypothesis = Evaluate(frame, history_.back(), mask, result.module_ms);
+      ++tried;
+      start = Clock::now();
+      const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
+      Charge(result.module_ms, "rank", start);
+      if (rank.score > best_score) {
+        best_score = rank.score;
+        best = std::move(hypothesis);
+      }
+    }
+
     const Eigen::Vector2d centre = BoxCentre(mask.mask);
     const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, centre);
-    const Eigen::Vector3d translation = depth * frame.intrinsics.BackProject(centre, 1.0);
+    const Eigen::Vector3d centre_in_cam = depth * frame.intrinsics.BackProject(centre, 1.0);
     for (const TemplateMatch& match : candidates) {
-      // The template rotation is that of an object on the optical axis; turn it onto the ray.
-      const Rigid3d initial(compensation * match.rotation, translation);
+      // The template rotation is that of an object whose centre is on the optical axis; turn
+      // it onto the ray through the mask centre, and put the object's centre on that ray.
+      const Eigen::Matrix3d rotation = compensation * match.rotation;
+      const Eigen::Vector3d translation = centre_in_cam - rotation * center_in_obj_;
+      const Rigid3d initial(rotation, translation);
       Hypothesis hypothesis = Evaluate(frame, initial, mask, result.module_ms);
       ++tried;
       // A refinement that ran far along the ray from where the observation put the object

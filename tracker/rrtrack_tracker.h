@@ -70,6 +70,8 @@ struct RRTrackOptions {
   /// A recovery hypothesis whose refinement moved farther than this from its initial
   /// translation (in object diameters) is discarded as diverged.
   double max_recovery_shift_diameters = 1.0;
+  /// Recovery also refines the last pose before the loss (not in the paper: docs/tracker.md).
+  bool local_hypothesis = true;
   int bank_write_interval = 10;     ///< frames between online anchors
   int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
 

@@ -102,27 +102,18 @@ TemplateBankOptions TemplateBankOptions::FromJson(const nlohmann::json& json,
   TemplateBankOptions options;
   const JsonReader reader(json, source);
   reader.ExpectObject();
-  std::vector<std::string> known;
-  const nlohmann::json defaults = options.ToJson();  // items() must not outlive it
-  for (const auto& item : defaults.items()) known.push_back(item.key());
-  reader.RejectUnknownKeys(known);
-  auto number = [&](const char* key, double& value) {
-    if (reader.Has(key)) value = reader[key].Number();
-  };
-  auto integer = [&](const char* key, int& value) {
-    if (reader.Has(key)) value = reader[key].Int();
-  };
-  integer("crop_size", options.crop_size);
-  number("crop_padding", options.crop_padding);
-  number("silhouette_weight", options.silhouette_weight);
-  number("contour_weight", options.contour_weight);
-  number("relief_weight", options.relief_weight);
-  number("normal_weight", options.normal_weight);
-  integer("offline_n_divides", options.offline_n_divides);
-  integer("offline_inplane_steps", options.offline_inplane_steps);
-  integer("template_size", options.template_size);
-  integer("online_capacity", options.online_capacity);
-  number("online_min_rotation_gap", options.online_min_rotation_gap);
+  reader.RejectKeysNotIn(options.ToJson());
+  reader.Read("crop_size", options.crop_size);
+  reader.Read("crop_padding", options.crop_padding);
+  reader.Read("silhouette_weight", options.silhouette_weight);
+  reader.Read("contour_weight", options.contour_weight);
+  reader.Read("relief_weight", options.relief_weight);
+  reader.Read("normal_weight", options.normal_weight);
+  reader.Read("offline_n_divides", options.offline_n_divides);
+  reader.Read("offline_inplane_steps", options.offline_inplane_steps);
+  reader.Read("template_size", options.template_size);
+  reader.Read("online_capacity", options.online_capacity);
+  reader.Read("online_min_rotation_gap", options.online_min_rotation_gap);
   options.Check(source);
   return options;
 }

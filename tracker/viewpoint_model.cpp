@@ -176,14 +176,14 @@ ViewpointModelOptions ViewpointModelOptions::FromJson(const nlohmann::json& json
   reader.RejectUnknownKeys({"n_divides", "sphere_radius", "image_size", "n_contour_points",
                             "n_surface_points", "surface_sample_count", "min_surface_cos", "seed"});
   ViewpointModelOptions o;
-  if (reader.Has("n_divides")) o.n_divides = reader["n_divides"].Int();
-  if (reader.Has("sphere_radius")) o.sphere_radius = reader["sphere_radius"].Number();
-  if (reader.Has("image_size")) o.image_size = reader["image_size"].Int();
-  if (reader.Has("n_contour_points")) o.n_contour_points = reader["n_contour_points"].Int();
-  if (reader.Has("n_surface_points")) o.n_surface_points = reader["n_surface_points"].Int();
-  if (reader.Has("surface_sample_count")) o.surface_sample_count = reader["surface_sample_count"].Int();
-  if (reader.Has("min_surface_cos")) o.min_surface_cos = reader["min_surface_cos"].Number();
-  if (reader.Has("seed")) o.seed = reader["seed"].UInt64();
+  reader.Read("n_divides", o.n_divides);
+  reader.Read("sphere_radius", o.sphere_radius);
+  reader.Read("image_size", o.image_size);
+  reader.Read("n_contour_points", o.n_contour_points);
+  reader.Read("n_surface_points", o.n_surface_points);
+  reader.Read("surface_sample_count", o.surface_sample_count);
+  reader.Read("min_surface_cos", o.min_surface_cos);
+  reader.Read("seed", o.seed);
   o.Check(source);
   return o;
 }
