@@ -62,12 +62,21 @@ struct ColorDepthSegmenterOptions {
 /// shape prior around the predicted silhouette, with a short-term memory (EMA histograms) and a
 /// long-term memory of keyframe histograms filed by viewing direction.
 ///
-/// Per grid pixel of Propagate the foreground posterior is
-///   P = pi c r / (pi c r + 1 - pi),  c = h_f / h_b (colour odds),  r = depth likelihood ratio,
-/// clamped to [posterior_clamp, 1 - posterior_clamp]; M_t = {P > 0.5} minus occluders, keeping
-/// the connected components that overlap the predicted mask. The entropy H_t is computed from
-/// the observation's posterior c r / (c r + 1) (flat prior), so that it measures how much the
-/// colours and depths support the mask rather than how strong the shape prior is.
+/// Propagate works on a grid over the search window at a scale that makes the predicted object
+/// target_size_px across. Per grid pixel the foreground posterior is
+///   P = pi c r / (pi c r + 1 - pi), clamped to [posterior_clamp, 1 - posterior_clamp], with
+/// - c = h_f / h_b, the colour odds: h_f = short_term_weight h_short + (1 - short_term_weight)
+///   h_keyframe (the keyframe nearest to the predicted view), h_b the short-term local
+///   background; both blurred by one bin, clamped like P;
+/// - r = floor + (peak - floor) exp(-delta^2 / 2 sigma^2), the depth ratio: delta = d - z_ref
+///   where the prediction has depth, else the distance of d to the prediction's depth range;
+///   r = 1 where depth is missing. delta < -occluder_margin marks an occluder, never foreground;
+/// - pi = 0.5 - shape_amplitude tanh(sd / 2w), the shape prior of the signed distance sd to the
+///   predicted mask (grid px, positive outside).
+/// M_t = {P > 0.5} minus occluders, keeping the connected components that overlap the
+/// predicted mask. H_t is computed from the observation's posterior c r / (c r + 1), without
+/// the shape prior, so that it says how much colour and depth support the mask rather than how
+/// strong the prior is; `likelihood` is the mean log c (colour only, comparable with Search).
 /// Deterministic and single-threaded.
 class ColorDepthSegmenter : public Segmenter {
  public:
@@ -86,7 +95,8 @@ class ColorDepthSegmenter : public Segmenter {
                          double search_margin_px) override;
   /// See Segmenter::Search: the frame at search_scale with a flat prior, the foreground the
   /// per-bin maximum over the keyframes and the short-term memory, the background the global
-  /// one; blobs of plausible size at their median depth, ordered by `likelihood`.
+  /// one; blobs holding target-coloured pixels (grown into colours no memory has seen), of
+  /// plausible area for their median depth, ordered by `likelihood`; `roi` is the blob's box.
   std::vector<Segmentation> Search(const Frame& frame, int max_candidates) override;
   /// See Segmenter::WriteShortTerm: EMA (short_term_rate) of the foreground from the mask and of
   /// the background from a ring around its bounding box; the frame outside that ring is blended
@@ -98,6 +108,7 @@ class ColorDepthSegmenter : public Segmenter {
   void WriteLongTerm(const Frame& frame, const cv::Mat& rendered_mask,
                      const Eigen::Vector3d& view_in_obj) override;
 
+  /// Keyframes held by the long-term memory, in [1, max_keyframes].
   int keyframe_count() const { return static_cast<int>(keyframes_.size()); }
   const ColorDepthSegmenterOptions& options() const { return options_; }
 
