@@ -139,6 +139,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   if (retrieval_k < 1) throw InputError(source, "retrieval_k", "expected >= 1");
   if (recovery_masks < 1) throw InputError(source, "recovery_masks", "expected >= 1");
   if (fallback_k < 0) throw InputError(source, "fallback_k", "expected >= 0");
+  if (!(refinement_tolerance >= 0.0)) throw InputError(source, "refinement_tolerance", "expected >= 0");
   if (!(max_recovery_shift_diameters > 0.0)) {
     throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
   }
@@ -184,6 +185,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"fallback_k", fallback_k},
           {"max_recovery_shift_diameters", max_recovery_shift_diameters},
           {"local_hypothesis", local_hypothesis},
+          {"refinement_tolerance", refinement_tolerance},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
 }
@@ -243,6 +245,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("fallback_k", options.fallback_k);
   reader.Read("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
   reader.Read("local_hypothesis", options.local_hypothesis);
+  reader.Read("refinement_tolerance", options.refinement_tolerance);
   reader.Read("bank_write_interval", options.bank_write_interval);
   reader.Read("similarity_probe_interval", options.similarity_probe_interval);
   options.Check(source);
@@ -426,6 +429,17 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
 
   // 6D: refine from the prediction and verify against the mask.
   Hypothesis best = Evaluate(frame, predicted, observed, result.module_ms);
+  // The 2D stream checks the 6D one: when the refinement explains the mask worse than the
+  // unrefined prediction did, keep the prediction (no refinement beats a diverged one).
+  const MaskAgreement predicted_agreement = Agreement(observed, predicted_render);
+  bool refinement_rejected = false;
+  if (predicted_agreement.precision > best.agreement.precision + options_.refinement_tolerance) {
+    best.refined.cam_from_obj = predicted;
+    best.refined.converged = false;
+    best.render = predicted_render;
+    best.agreement = predicted_agreement;
+    refinement_rejected = true;
+  }
   result.state = TrackState::kTracking;
   const double tau_track = Threshold(precision_, options_.precision_track);
   bool snapped = false;
@@ -498,24 +512,54 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
                          {"lost", lost},
                          {"stagnant", stagnant},
                          {"converged", best.refined.converged},
+                         {"refinement_rejected", refinement_rejected},
                          {"rendered_area", best.render.area}});
   return result;
 }
 
 TrackResult RRTrackTracker::Recover(const Frame& frame) {
   TrackResult result;
-  result.state = TrackState::kLost;
+  const double tau_track = Threshold(precision_, options_.precision_track);
+  const double rho_accept = Threshold(support_, options_.support_accept);
+
+  // Every hypothesis is refined, rendered, compared with the mask it came from and ranked.
+  std::vector<std::pair<Hypothesis, double>> hypotheses;
+  auto consider = [&](const Rigid3d& initial, const Segmentation& mask, bool from_retrieval) {
+    Hypothesis hypothesis = Evaluate(frame, initial, mask, result.module_ms);
+    // A retrieval hypothesis whose refinement ran far from where the observation put the
+    // object has diverged; it must not win by a lucky overlap.
+    const double moved = (hypothesis.refined.cam_from_obj.translation - initial.translation).norm();
+    if (from_retrieval && moved > options_.max_recovery_shift_diameters * diameter_) return;
+    const Clock::time_point start = Clock::now();
+    const double score = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask).score;
+    Charge(result.module_ms, "rank", start);
+    hypotheses.emplace_back(std::move(hypothesis), score);
+  };
+
+  // The local hypothesis: the mask propagated around the last pose before the loss, and that
+  // pose refined against it. A loss declared under a passing occlusion is taken back as soon
+  // as the pose explains the mask again (the classical note's occlusion coasting).
+  if (options_.local_hypothesis) {
+    const Rigid3d last = history_.back();
+    Clock::time_point start = Clock::now();
+    const MaskRender render = mask_renderer_.Render(last, frame.intrinsics);
+    Charge(result.module_ms, "mask_render", start);
+    if (!render.empty()) {
+      start = Clock::now();
+      const Segmentation local = segmenter_->Propagate(
+          frame, render, ViewDirectionInObj(last, center_in_obj_), 2.0 * options_.min_search_margin_px);
+      Charge(result.module_ms, "segment", start);
+      if (local.area >= options_.lost_min_area_px) consider(last, local, false);
+    }
+  }
+
+  // Dual-bank retrieval on the segmenter's whole-frame candidates.
   Clock::time_point start = Clock::now();
   const std::vector<Segmentation> masks = segmenter_->Search(frame, options_.recovery_masks);
   Charge(result.module_ms, "search", start);
-  const double tau_track = Threshold(precision_, options_.precision_track);
-
-  std::optional<Hypothesis> best;
-  double best_score = -1.0;
-  int tried = 0;
   for (const Segmentation& mask : masks) {
     const double surface_depth = MedianDepth(frame.depth, mask.mask);
-    // The origin's depth: behind the median surface depth, or from the mask's scale against
+    // The centre's depth: behind the median surface depth, or from the mask's scale against
     // the last well-tracked view when the mask has no depth (beyond the sensor's range).
     const double depth = surface_depth > 0.0
                              ? surface_depth + 0.5 * bounding_radius_
@@ -525,7 +569,8 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     const Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
     Charge(result.module_ms, "descriptor", start);
     if (descriptor.size() == 0) continue;
-    // Dual-bank retrieval: each bank's top K, each held to its own threshold.
+    // Each bank's top K, each held to its own threshold; the wider offline sweep when none
+    // passes (our stand-in for the paper's spherical fallback).
     start = Clock::now();
     std::vector<TemplateMatch> candidates;
     const double offline_floor = Threshold(offline_similarity_, options_.similarity_offline);
@@ -536,23 +581,8 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     for (const TemplateMatch& match : online_bank_.TopK(descriptor, options_.retrieval_k)) {
       if (match.similarity >= online_floor) candidates.push_back(match);
     }
-    // The fallback: a wider sweep of the offline sphere when no candidate passes.
     if (candidates.empty()) candidates = offline_bank_->TopK(descriptor, options_.fallback_k);
     Charge(result.module_ms, "retrieval", start);
-
-    // The local hypothesis: the last pose before the loss, refined against this frame. A loss
-    // declared under a passing occlusion is taken back as soon as the pose explains the mask.
-    if (options_.local_hypothesis) {
-      Hypothesis hypothesis = Evaluate(frame, history_.back(), mask, result.module_ms);
-      ++tried;
-      start = Clock::now();
-      const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
-      Charge(result.module_ms, "rank", start);
-      if (rank.score > best_score) {
-        best_score = rank.score;
-        best = std::move(hypothesis);
-      }
-    }
 
     const Eigen::Vector2d centre = BoxCentre(mask.mask);
     const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, centre);
@@ -561,42 +591,37 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
       // The template rotation is that of an object whose centre is on the optical axis; turn
       // it onto the ray through the mask centre, and put the object's centre on that ray.
       const Eigen::Matrix3d rotation = compensation * match.rotation;
-      const Eigen::Vector3d translation = centre_in_cam - rotation * center_in_obj_;
-      const Rigid3d initial(rotation, translation);
-      Hypothesis hypothesis = Evaluate(frame, initial, mask, result.module_ms);
-      ++tried;
-      // A refinement that ran far along the ray from where the observation put the object
-      // has diverged; it must not win by a lucky overlap.
-      const double moved = (hypothesis.refined.cam_from_obj.translation - translation).norm();
-      if (moved > options_.max_recovery_shift_diameters * diameter_) continue;
-      start = Clock::now();
-      const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
-      Charge(result.module_ms, "rank", start);
-      if (rank.score > best_score) {
-        best_score = rank.score;
-        best = std::move(hypothesis);
-      }
+      consider(Rigid3d(rotation, centre_in_cam - rotation * center_in_obj_), mask, true);
     }
   }
-  result.state = tried > 0 ? TrackState::kRecovering : TrackState::kLost;
-  result.signals = {{"candidate_masks", masks.size()}, {"hypotheses", tried}, {"tau_track", tau_track}};
-  if (best) {
-    result.signals["P_star"] = best->agreement.precision;
-    result.signals["S_star"] = best->agreement.support;
-    result.score = best_score;
+
+  // Acceptance (Eq. 12): the best-ranked hypothesis that explains its mask (P* > tau_track)
+  // and, our addition, covers enough of it (S* > rho_accept: a pose whose render swallows the
+  // mask has P* = 1).
+  const std::pair<Hypothesis, double>* accepted = nullptr;
+  const std::pair<Hypothesis, double>* top = nullptr;
+  for (const auto& candidate : hypotheses) {
+    if (!top || candidate.second > top->second) top = &candidate;
+    const MaskAgreement& agreement = candidate.first.agreement;
+    if (agreement.precision > tau_track && agreement.support > rho_accept &&
+        (!accepted || candidate.second > accepted->second)) {
+      accepted = &candidate;
+    }
   }
-  // Acceptance (Eq. 12): the best-ranked hypothesis must explain the observed mask, and (our
-  // addition) cover enough of it: a pose whose render swallows the mask has P = 1.
-  const double rho_accept = Threshold(support_, options_.support_accept);
-  result.signals["rho_accept"] = rho_accept;
-  if (best && best->agreement.precision > tau_track && best->agreement.support > rho_accept) {
+  result.state = hypotheses.empty() ? TrackState::kLost : TrackState::kRecovering;
+  result.signals = {{"candidate_masks", masks.size()}, {"hypotheses", hypotheses.size()},
+                    {"tau_track", tau_track}, {"rho_accept", rho_accept}, {"accepted", accepted != nullptr}};
+  const auto* reported = accepted ? accepted : top;
+  if (reported) {
+    result.signals["P_star"] = reported->first.agreement.precision;
+    result.signals["S_star"] = reported->first.agreement.support;
+    result.score = reported->second;
+  }
+  if (accepted) {
     lost_ = false;
     history_.clear();
-    history_.push_back(best->refined.cam_from_obj);
-    result.cam_from_obj = best->refined.cam_from_obj;
-    result.signals["accepted"] = true;
-  } else {
-    result.signals["accepted"] = false;
+    history_.push_back(accepted->first.refined.cam_from_obj);
+    result.cam_from_obj = accepted->first.refined.cam_from_obj;
   }
   return result;
 }

@@ -42,7 +42,7 @@ struct RRTrackOptions {
 
   ThresholdRule precision_track{3.0, 0.70, 0.45, 0.90};   ///< tau_P^track: snap, acceptance
   ThresholdRule precision_floor{6.0, 0.40, 0.20, 0.70};   ///< tau_P^floor: loss
-  ThresholdRule precision_stagnation{4.0, 0.55, 0.30, 0.85};  ///< tau_P^stag
+  ThresholdRule precision_stagnation{4.0, 0.50, 0.30, 0.60};  ///< tau_P^stag
   ThresholdRule precision_long{1.0, 0.85, 0.60, 0.97};    ///< tau_P^long
   ThresholdRule support_long{1.0, 0.80, 0.50, 0.97};      ///< rho_long
   ThresholdRule precision_short{2.0, 0.75, 0.50, 0.95};   ///< tau_P^short
@@ -70,8 +70,12 @@ struct RRTrackOptions {
   /// A recovery hypothesis whose refinement moved farther than this from its initial
   /// translation (in object diameters) is discarded as diverged.
   double max_recovery_shift_diameters = 1.0;
-  /// Recovery also refines the last pose before the loss (not in the paper: docs/tracker.md).
+  /// Recovery first re-tries the last pose before the loss against a mask propagated around
+  /// it (not in the paper: docs/tracker.md).
   bool local_hypothesis = true;
+  /// A refined pose whose P is lower than the prediction's by more than this is replaced by
+  /// the prediction (not in the paper: docs/tracker.md).
+  double refinement_tolerance = 0.05;
   int bank_write_interval = 10;     ///< frames between online anchors
   int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
 
