@@ -138,6 +138,9 @@ void RRTrackOptions::Check(const std::string& source) const {
   if (!(min_search_margin_px >= 0.0)) throw InputError(source, "min_search_margin_px", "expected >= 0");
   if (retrieval_k < 1) throw InputError(source, "retrieval_k", "expected >= 1");
   if (recovery_masks < 1) throw InputError(source, "recovery_masks", "expected >= 1");
+  if (search_candidates < recovery_masks) {
+    throw InputError(source, "search_candidates", "expected >= recovery_masks");
+  }
   if (fallback_k < 0) throw InputError(source, "fallback_k", "expected >= 0");
   if (!(refinement_tolerance >= 0.0)) throw InputError(source, "refinement_tolerance", "expected >= 0");
   if (!(max_recovery_shift_diameters > 0.0)) {
@@ -182,6 +185,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"min_search_margin_px", min_search_margin_px},
           {"retrieval_k", retrieval_k},
           {"recovery_masks", recovery_masks},
+          {"search_candidates", search_candidates},
           {"fallback_k", fallback_k},
           {"max_recovery_shift_diameters", max_recovery_shift_diameters},
           {"local_hypothesis", local_hypothesis},
@@ -242,6 +246,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("min_search_margin_px", options.min_search_margin_px);
   reader.Read("retrieval_k", options.retrieval_k);
   reader.Read("recovery_masks", options.recovery_masks);
+  reader.Read("search_candidates", options.search_candidates);
   reader.Read("fallback_k", options.fallback_k);
   reader.Read("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
   reader.Read("local_hypothesis", options.local_hypothesis);
@@ -553,11 +558,35 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     }
   }
 
-  // Dual-bank retrieval on the segmenter's whole-frame candidates.
+  // Dual-bank retrieval on the segmenter's whole-frame candidates. The segmenter orders its
+  // blobs by colour likelihood, which often ranks the target low; the descriptor's best
+  // similarity in either bank (a blob shaped like a view of the object) orders them instead,
+  // and the best recovery_masks of them get hypotheses.
   Clock::time_point start = Clock::now();
-  const std::vector<Segmentation> masks = segmenter_->Search(frame, options_.recovery_masks);
+  const std::vector<Segmentation> masks = segmenter_->Search(frame, options_.search_candidates);
   Charge(result.module_ms, "search", start);
+  struct Candidate {
+    const Segmentation* mask;
+    Descriptor descriptor;
+    double similarity;
+  };
+  std::vector<Candidate> ranked;
+  start = Clock::now();
   for (const Segmentation& mask : masks) {
+    Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
+    if (descriptor.size() == 0) continue;
+    double similarity = -1.0;
+    for (const TemplateMatch& match : offline_bank_->TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
+    for (const TemplateMatch& match : online_bank_.TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
+    ranked.push_back({&mask, std::move(descriptor), similarity});
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.similarity > b.similarity; });
+  if (static_cast<int>(ranked.size()) > options_.recovery_masks) ranked.resize(options_.recovery_masks);
+  Charge(result.module_ms, "descriptor", start);
+  for (const Candidate& candidate : ranked) {
+    const Segmentation& mask = *candidate.mask;
+    const Descriptor& descriptor = candidate.descriptor;
     const double surface_depth = MedianDepth(frame.depth, mask.mask);
     // The centre's depth: behind the median surface depth, or from the mask's scale against
     // the last well-tracked view when the mask has no depth (beyond the sensor's range).
@@ -565,10 +594,6 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
                              ? surface_depth + 0.5 * bounding_radius_
                              : reference_depth_ * std::sqrt(reference_area_px_ / std::max(1, mask.area));
     if (!(depth > 0.0)) continue;
-    start = Clock::now();
-    const Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
-    Charge(result.module_ms, "descriptor", start);
-    if (descriptor.size() == 0) continue;
     // Each bank's top K, each held to its own threshold; the wider offline sweep when none
     // passes (our stand-in for the paper's spherical fallback).
     start = Clock::now();

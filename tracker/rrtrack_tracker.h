@@ -65,7 +65,8 @@ struct RRTrackOptions {
   double min_search_margin_px = 12.0;  ///< segmenter search window beyond the predicted crop
 
   int retrieval_k = 5;              ///< K_ret per bank
-  int recovery_masks = 2;           ///< candidate masks from the segmenter's global search
+  int recovery_masks = 2;           ///< candidate masks that get pose hypotheses
+  int search_candidates = 8;        ///< blobs taken from the segmenter's whole-frame search
   int fallback_k = 12;              ///< offline templates tried when no candidate passes its bank
   /// A recovery hypothesis whose refinement moved farther than this from its initial
   /// translation (in object diameters) is discarded as diverged.
