@@ -143,6 +143,9 @@ void RRTrackOptions::Check(const std::string& source) const {
   }
   if (fallback_k < 0) throw InputError(source, "fallback_k", "expected >= 0");
   if (!(refinement_tolerance >= 0.0)) throw InputError(source, "refinement_tolerance", "expected >= 0");
+  if (!(accept_min_depth_inliers >= 0.0 && accept_min_depth_inliers <= 1.0)) {
+    throw InputError(source, "accept_min_depth_inliers", "expected a number in [0, 1]");
+  }
   if (!(max_recovery_shift_diameters > 0.0)) {
     throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
   }
@@ -190,6 +193,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"max_recovery_shift_diameters", max_recovery_shift_diameters},
           {"local_hypothesis", local_hypothesis},
           {"refinement_tolerance", refinement_tolerance},
+          {"accept_min_depth_inliers", accept_min_depth_inliers},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
 }
@@ -251,6 +255,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
   reader.Read("local_hypothesis", options.local_hypothesis);
   reader.Read("refinement_tolerance", options.refinement_tolerance);
+  reader.Read("accept_min_depth_inliers", options.accept_min_depth_inliers);
   reader.Read("bank_write_interval", options.bank_write_interval);
   reader.Read("similarity_probe_interval", options.similarity_probe_interval);
   options.Check(source);
@@ -528,7 +533,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   const double rho_accept = Threshold(support_, options_.support_accept);
 
   // Every hypothesis is refined, rendered, compared with the mask it came from and ranked.
-  std::vector<std::pair<Hypothesis, double>> hypotheses;
+  std::vector<std::pair<Hypothesis, RankScore>> hypotheses;
   auto consider = [&](const Rigid3d& initial, const Segmentation& mask, bool from_retrieval) {
     Hypothesis hypothesis = Evaluate(frame, initial, mask, result.module_ms);
     // A retrieval hypothesis whose refinement ran far from where the observation put the
@@ -536,9 +541,9 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     const double moved = (hypothesis.refined.cam_from_obj.translation - initial.translation).norm();
     if (from_retrieval && moved > options_.max_recovery_shift_diameters * diameter_) return;
     const Clock::time_point start = Clock::now();
-    const double score = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask).score;
+    const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
     Charge(result.module_ms, "rank", start);
-    hypotheses.emplace_back(std::move(hypothesis), score);
+    hypotheses.emplace_back(std::move(hypothesis), rank);
   };
 
   // The local hypothesis: the mask propagated around the last pose before the loss, and that
@@ -621,15 +626,18 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   }
 
   // Acceptance (Eq. 12): the best-ranked hypothesis that explains its mask (P* > tau_track)
-  // and, our addition, covers enough of it (S* > rho_accept: a pose whose render swallows the
-  // mask has P* = 1).
-  const std::pair<Hypothesis, double>* accepted = nullptr;
-  const std::pair<Hypothesis, double>* top = nullptr;
+  // and, our additions, covers enough of it (S* > rho_accept: a pose whose render swallows the
+  // mask has P* = 1) and agrees with the depth it covers (a pose fitted to a blob of the wall
+  // explains the blob's outline, not its depth).
+  const std::pair<Hypothesis, RankScore>* accepted = nullptr;
+  const std::pair<Hypothesis, RankScore>* top = nullptr;
   for (const auto& candidate : hypotheses) {
-    if (!top || candidate.second > top->second) top = &candidate;
+    if (!top || candidate.second.score > top->second.score) top = &candidate;
     const MaskAgreement& agreement = candidate.first.agreement;
-    if (agreement.precision > tau_track && agreement.support > rho_accept &&
-        (!accepted || candidate.second > accepted->second)) {
+    const RankScore& rank = candidate.second;
+    const bool depth_agrees = rank.compared_pixels == 0 || rank.depth_inliers >= options_.accept_min_depth_inliers;
+    if (agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
+        (!accepted || rank.score > accepted->second.score)) {
       accepted = &candidate;
     }
   }
@@ -640,7 +648,8 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   if (reported) {
     result.signals["P_star"] = reported->first.agreement.precision;
     result.signals["S_star"] = reported->first.agreement.support;
-    result.score = reported->second;
+    result.score = reported->second.score;
+    result.signals["depth_inliers_star"] = reported->second.depth_inliers;
   }
   if (accepted) {
     lost_ = false;

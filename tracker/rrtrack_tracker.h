@@ -77,6 +77,9 @@ struct RRTrackOptions {
   /// A refined pose whose P is lower than the prediction's by more than this is replaced by
   /// the prediction (not in the paper: docs/tracker.md).
   double refinement_tolerance = 0.05;
+  /// A recovery needs at least this share of the hypothesis' rendered pixels with depth to
+  /// agree with the observed depth (the ranker's depth-inlier cue; not in the paper).
+  double accept_min_depth_inliers = 0.5;
   int bank_write_interval = 10;     ///< frames between online anchors
   int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
 
