@@ -19,6 +19,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kRecordFolder = ".rrbench_frames";
+/// Part of every frame's signature, so that resuming never keeps frames of another output:
+/// bump it whenever the same scene description renders to other bytes (renderer, sensor
+/// models, image writers).
 constexpr int kRecordVersion = 1;
 
 /// FNV-1a over everything that determines the output bytes.
