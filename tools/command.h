@@ -22,5 +22,7 @@ void AddBenchMetricsSubcommand(CLI::App& bench, Action& run);
 void AddBenchRenderSubcommand(CLI::App& bench, Action& run);
 /// Registers `refine` under the `bench` parent command.
 void AddBenchRefineSubcommand(CLI::App& bench, Action& run);
+/// Registers `track` under the `bench` parent command.
+void AddBenchTrackSubcommand(CLI::App& bench, Action& run);
 
 }  // namespace rrbench::tools

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   rrbench::tools::AddBenchRenderSubcommand(*bench, run);
   rrbench::tools::AddBenchMetricsSubcommand(*bench, run);
   rrbench::tools::AddBenchRefineSubcommand(*bench, run);
+  rrbench::tools::AddBenchTrackSubcommand(*bench, run);
 
   try {
     app.parse(argc, argv);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -162,6 +163,45 @@ TEST_CASE("rrbench run generates, tracks with every tracker, evaluates and repor
   const testing::CommandOutput bad = RunRrbench("run --preset " + Quote(preset) + " --out " + Quote(out) +
                                                 " --config " + Quote(directory.path() / "missing.json"));
   CHECK(bad.exit_code == 2);
+}
+
+}  // namespace
+}  // namespace rrbench
+
+namespace rrbench {
+namespace {
+
+TEST_CASE("rrbench bench track reports frame and module times per state and leaves nothing behind",
+          "[track_command]") {
+  testing::TemporaryDirectory directory;
+  const fs::path bench = directory.path() / "bench";
+  WriteTinyBenchmark(bench);
+  const fs::path config = directory.path() / "config.json";
+  WriteJsonFile({{"type", "rrtrack"}, {"viewpoint_model", {{"n_divides", 1}, {"image_size", 64}}},
+                 {"template_bank", {{"offline_n_divides", 0}, {"offline_inplane_steps", 4}}}},
+                config);
+  const std::vector<fs::path> before(fs::directory_iterator(fs::temp_directory_path()), fs::directory_iterator());
+  const testing::CommandOutput run = RunRrbench("bench track --bench " + Quote(bench) + " --tracker rrtrack --config " +
+                                                Quote(config) + " --json");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  CHECK(report.at("episodes") == 1);
+  CHECK(report.at("all").at("frames") == 5);  // the initialising frame is not timed
+  CHECK(report.at("all").at("median_ms").get<double>() > 0.0);
+  CHECK(report.at("fps").get<double>() > 0.0);
+  CHECK(report.at("all").at("modules").contains("refine"));
+  CHECK(report.at("all").at("modules").contains("segment"));
+  int state_frames = 0;
+  for (const auto& item : report.at("states").items()) state_frames += item.value().at("frames").get<int>();
+  CHECK(state_frames == 5);
+  const std::vector<fs::path> after(fs::directory_iterator(fs::temp_directory_path()), fs::directory_iterator());
+  int scratch_left = 0;
+  for (const fs::path& path : after) {
+    const bool is_new = std::find(before.begin(), before.end(), path) == before.end();
+    scratch_left += is_new && path.filename().string().rfind("rrbench-bench-track-", 0) == 0;
+  }
+  CHECK(scratch_left == 0);
 }
 
 }  // namespace
