@@ -344,6 +344,16 @@ cv::Mat ReadDepth(const fs::path& scene_dir, int image_id, double depth_scale, c
   return depth;
 }
 
+Frame ReadFrame(const std::filesystem::path& scene_dir, const BopScene& scene, int image_id) {
+  const CameraInfo& camera = scene.cameras.at(image_id);
+  Frame frame;
+  frame.image_id = image_id;
+  frame.intrinsics = camera.intrinsics;
+  frame.rgb = ReadRgb(scene_dir, image_id, &camera.intrinsics);
+  frame.depth = ReadDepth(scene_dir, image_id, camera.depth_scale, &camera.intrinsics);
+  return frame;
+}
+
 cv::Mat ReadMask(const fs::path& scene_dir, int image_id, int gt_index, bool visible, const Intrinsics* expected) {
   const fs::path path = FirstExisting(scene_dir, visible ? "mask_visib" : "mask", image_id, gt_index, {".png"});
   const cv::Mat mask = cv::imread(path.string(), cv::IMREAD_GRAYSCALE);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dataset/frame.h"
 #include "dataset/intrinsics.h"
 #include "dataset/rigid3.h"
 
@@ -86,6 +87,10 @@ cv::Mat ReadRgb(const std::filesystem::path& scene_dir, int image_id,
 /// .exr, scaled by `depth_scale`. Same checks as ReadRgb.
 cv::Mat ReadDepth(const std::filesystem::path& scene_dir, int image_id, double depth_scale,
                   const Intrinsics* expected = nullptr);
+
+/// The RGB-D frame of `image_id` as a tracker sees it: its camera from scene_camera.json (which
+/// must hold the image), colour and depth read and checked against that camera's size.
+Frame ReadFrame(const std::filesystem::path& scene_dir, const BopScene& scene, int image_id);
 
 /// A mask (CV_8U, 0 or 255) from mask/ (amodal, `visible` false) or mask_visib/.
 cv::Mat ReadMask(const std::filesystem::path& scene_dir, int image_id, int gt_index, bool visible,

@@ -99,16 +99,7 @@ void TimeBenchmark(const std::filesystem::path& bench, int max_frames, int frame
         PoseRefiner refiner(models[episode.obj_id], diameter);
         const MaskRenderer mask_renderer(meshes[episode.obj_id]);
         const Ranker ranker(diameter);
-        auto read = [&](int image_id) {
-          const CameraInfo& camera = scene.cameras.at(image_id);
-          Frame frame;
-          frame.image_id = image_id;
-          frame.intrinsics = camera.intrinsics;
-          frame.rgb = ReadRgb(scene_dir, image_id, &camera.intrinsics);
-          frame.depth = ReadDepth(scene_dir, image_id, camera.depth_scale, &camera.intrinsics);
-          return frame;
-        };
-        refiner.InitializeAppearance(read(episode.first_image),
+        refiner.InitializeAppearance(ReadFrame(scene_dir, scene, episode.first_image),
                                      ReadMask(scene_dir, episode.first_image, episode.gt_index, true));
         ++episodes;
         triangles += meshes[episode.obj_id].triangles.size();
@@ -117,7 +108,7 @@ void TimeBenchmark(const std::filesystem::path& bench, int max_frames, int frame
           if (static_cast<int>(timings.refine_ms.size()) >= max_frames) break;
           if (!scene.cameras.count(image_id) || !scene.cameras.count(image_id - 1)) continue;
           const Rigid3d previous = scene.gt.at(image_id - 1).at(episode.gt_index).cam_from_obj;
-          timings.Step(read(image_id), previous, refiner, mask_renderer, ranker,
+          timings.Step(ReadFrame(scene_dir, scene, image_id), previous, refiner, mask_renderer, ranker,
                        scene.gt.at(image_id).at(episode.gt_index).cam_from_obj);
         }
       }

@@ -48,16 +48,6 @@ std::string ObjectName(int obj_id) {
   return name;
 }
 
-Frame ReadFrame(const std::filesystem::path& scene_dir, const BopScene& scene, int image_id) {
-  const CameraInfo& camera = scene.cameras.at(image_id);
-  Frame frame;
-  frame.image_id = image_id;
-  frame.intrinsics = camera.intrinsics;
-  frame.rgb = ReadRgb(scene_dir, image_id, &camera.intrinsics);
-  frame.depth = ReadDepth(scene_dir, image_id, camera.depth_scale, &camera.intrinsics);
-  return frame;
-}
-
 /// Tracks one episode; the tracker sees the ground truth of the first frame only.
 std::vector<FrameResult> TrackEpisode(const EpisodeJob& job, const ObjectModel& object,
                                       const TrackerFactory& factory, std::atomic<int64_t>& frames_done) {

@@ -8,6 +8,7 @@
 
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
+#include "tracker/mask_statistics.h"
 
 namespace rrbench {
 namespace {
@@ -232,19 +233,8 @@ std::vector<float> ColorDepthSegmenter::ForegroundHistogram(const cv::Mat& bgr, 
   if (box.area() == 0) return histogram;
   // Occluders in front of a rendered mask: much nearer than the target's median depth.
   float nearest = 0.0f;
-  if (!depth.empty()) {
-    std::vector<float> depths;
-    for (int y = box.y; y < box.y + box.height; ++y) {
-      for (int x = box.x; x < box.x + box.width; ++x) {
-        const float d = depth.at<float>(y, x);
-        if (mask.at<uchar>(y, x) && d > 0.0f) depths.push_back(d);
-      }
-    }
-    if (!depths.empty()) {
-      std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-      nearest = depths[depths.size() / 2] - static_cast<float>(0.5 * diameter_ + options_.occluder_margin);
-    }
-  }
+  const float median = MedianDepthInMask(depth, mask);
+  if (median > 0.0f) nearest = median - static_cast<float>(0.5 * diameter_ + options_.occluder_margin);
   for (int y = box.y; y < box.y + box.height; ++y) {
     const uchar* m = mask.ptr<uchar>(y);
     const cv::Vec3b* c = bgr.ptr<cv::Vec3b>(y);

@@ -3,21 +3,15 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
-#include <chrono>
 #include <cmath>
 
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
+#include "tracker/module_timing.h"
 #include "tracker/refiner_residuals.h"
 
 namespace rrbench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MillisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
@@ -234,7 +228,7 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     const int level = std::min(iteration, levels - 1);
     const Rigid3d pose_before = pose;
 
-    Clock::time_point start = Clock::now();
+    TimingClock::time_point start = TimingClock::now();
     const int view_index =
         model_->ClosestViewIndex(ViewDirectionInObj(pose, model_->center_in_obj()));
     const ModelView& view = model_->views()[view_index];
@@ -242,7 +236,7 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     result.stage_ms["view_lookup"] += MillisecondsSince(start);
 
     // Region correspondences.
-    start = Clock::now();
+    start = TimingClock::now();
     lines.clear();
     double offset_sum = 0.0;
     if (use_region) {
@@ -312,7 +306,7 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     result.stage_ms["correspondence_region"] += MillisecondsSince(start);
 
     // Depth correspondences: closest observed point in a window around the projection.
-    start = Clock::now();
+    start = TimingClock::now();
     points.clear();
     int points_in_view = 0;
     if (use_depth) {
@@ -365,7 +359,7 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     }
 
     // Gauss-Newton with Tikhonov regularisation, the correspondences held fixed.
-    start = Clock::now();
+    start = TimingClock::now();
     const double depth_sigma = options_.depth_sigmas[level];
     const double tukey = options_.tukey_factor * depth_sigma;
     bool rejected = false;

@@ -1,20 +1,11 @@
 #include "tracker/poseonly_tracker.h"
 
-#include <chrono>
 
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
+#include "tracker/module_timing.h"
 
 namespace rrbench {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MillisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-}  // namespace
 
 void PoseOnlyOptions::Check(const std::string& source) const {
   viewpoint_model.Check(source + ".viewpoint_model");
@@ -66,21 +57,21 @@ PoseOnlyTracker::PoseOnlyTracker(const ObjectModel& object, const TrackerInit& i
 
 TrackResult PoseOnlyTracker::Track(const Frame& frame) {
   TrackResult result;
-  Clock::time_point start = Clock::now();
+  TimingClock::time_point start = TimingClock::now();
   const RefineResult refined = refiner_.Refine(frame, cam_from_obj_);
   result.module_ms["refine"] = MillisecondsSince(start);
   cam_from_obj_ = refined.cam_from_obj;
 
   if (options_.update_appearance && refined.converged) {
-    start = Clock::now();
+    start = TimingClock::now();
     refiner_.UpdateAppearance(frame, cam_from_obj_);
     result.module_ms["appearance"] = MillisecondsSince(start);
   }
 
-  start = Clock::now();
+  start = TimingClock::now();
   const MaskRender render = mask_renderer_.Render(cam_from_obj_, frame.intrinsics);
   result.module_ms["mask_render"] = MillisecondsSince(start);
-  start = Clock::now();
+  start = TimingClock::now();
   const RankScore rank = ranker_.Score(frame, render, refiner_.histograms());
   result.module_ms["rank"] = MillisecondsSince(start);
 

@@ -1,51 +1,21 @@
 #include "tracker/rrtrack_tracker.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
+#include "tracker/mask_statistics.h"
+#include "tracker/module_timing.h"
 
 namespace rrbench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double MillisecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 /// Adds the time since `start` to `module_ms[name]`.
-void Charge(std::map<std::string, double>& module_ms, const std::string& name, Clock::time_point start) {
+void Charge(std::map<std::string, double>& module_ms, const std::string& name, TimingClock::time_point start) {
   module_ms[name] += MillisecondsSince(start);
-}
-
-/// The centre of a mask's bounding box (the paper's c(M_t)), full-resolution pixels.
-Eigen::Vector2d BoxCentre(const cv::Mat& mask) {
-  const cv::Rect box = cv::boundingRect(mask);
-  return {box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1)};
-}
-
-/// The median valid depth (metres) inside a mask; 0 when there is none.
-double MedianDepth(const cv::Mat& depth, const cv::Mat& mask) {
-  if (depth.empty()) return 0.0;
-  const cv::Rect box = cv::boundingRect(mask);
-  std::vector<float> values;
-  values.reserve(static_cast<size_t>(box.area()));
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const uchar* m = mask.ptr<uchar>(y);
-    const float* d = depth.ptr<float>(y);
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      if (m[x] && d[x] > 0.0f) values.push_back(d[x]);
-    }
-  }
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 /// P, S and IoU of an observed full-frame mask against a rendered silhouette, on the render's
@@ -292,7 +262,7 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
   if (options_.use_recovery && cv::countNonZero(init.visible_mask) > 0) {
     const Descriptor descriptor = ComputeDescriptor(init.visible_mask, init.frame.depth, init.frame.intrinsics, options.template_bank);
     const Eigen::Matrix3d compensation =
-        ViewpointCompensation(init.frame.intrinsics, BoxCentre(init.visible_mask));
+        ViewpointCompensation(init.frame.intrinsics, MaskBoxCentre(init.visible_mask));
     if (descriptor.size() > 0) online_bank_.AddAnchor(descriptor, compensation.transpose() * init.cam_from_obj.rotation);
   }
   history_.push_back(init.cam_from_obj);
@@ -322,10 +292,10 @@ RRTrackTracker::Hypothesis RRTrackTracker::Evaluate(const Frame& frame, const Ri
                                                     const Segmentation& observed,
                                                     std::map<std::string, double>& module_ms) {
   Hypothesis hypothesis;
-  Clock::time_point start = Clock::now();
+  TimingClock::time_point start = TimingClock::now();
   hypothesis.refined = refiner_.Refine(frame, initial);
   Charge(module_ms, "refine", start);
-  start = Clock::now();
+  start = TimingClock::now();
   hypothesis.render = mask_renderer_.Render(hypothesis.refined.cam_from_obj, frame.intrinsics);
   Charge(module_ms, "mask_render", start);
   hypothesis.agreement = Agreement(observed, hypothesis.render);
@@ -334,13 +304,13 @@ RRTrackTracker::Hypothesis RRTrackTracker::Evaluate(const Frame& frame, const Ri
 
 std::optional<Rigid3d> RRTrackTracker::SnapProposal(const Frame& frame, const Segmentation& observed,
                                                     const Rigid3d& previous) const {
-  const double surface_depth = MedianDepth(frame.depth, observed.mask);
+  const double surface_depth = MedianDepthInMask(frame.depth, observed.mask);
   // The mask centre and the median depth are those of the visible surface; the object's
   // origin sits behind it. Carry the offsets the previous pose shows between its projected
   // origin and its silhouette's box centre, and between its origin's depth and its surface's.
   // Without depth in the mask (out of the sensor's range), the depth follows the mask's scale.
   const MaskRender render = mask_renderer_.Render(previous, frame.intrinsics);
-  Eigen::Vector2d centre = BoxCentre(observed.mask);
+  Eigen::Vector2d centre = MaskBoxCentre(observed.mask);
   double depth = surface_depth + 0.5 * bounding_radius_;
   if (surface_depth <= 0.0) {
     if (render.empty() || observed.empty()) return std::nullopt;
@@ -350,13 +320,13 @@ std::optional<Rigid3d> RRTrackTracker::SnapProposal(const Frame& frame, const Se
     const cv::Mat silhouette = FullResolutionMask(render, observed.mask.size());
     const Eigen::Vector3d origin_in_cam = previous.translation;
     if (origin_in_cam.z() > 0.0 && cv::countNonZero(silhouette) > 0) {
-      centre += frame.intrinsics.Project(origin_in_cam) - BoxCentre(silhouette);
+      centre += frame.intrinsics.Project(origin_in_cam) - MaskBoxCentre(silhouette);
       cv::Mat rendered_depth(observed.mask.size(), CV_32F, cv::Scalar(0));
       const cv::Rect crop = render.FullResolutionRoi() & cv::Rect(0, 0, rendered_depth.cols, rendered_depth.rows);
       cv::Mat grid_depth;
       cv::resize(render.depth, grid_depth, crop.size(), 0, 0, cv::INTER_NEAREST);
       grid_depth.copyTo(rendered_depth(crop));
-      const double rendered_surface = MedianDepth(rendered_depth, silhouette);
+      const double rendered_surface = MedianDepthInMask(rendered_depth, silhouette);
       if (rendered_surface > 0.0) depth = surface_depth + (origin_in_cam.z() - rendered_surface);
     }
   }
@@ -379,7 +349,7 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
   } else {
     write_long = write_short = write_bank = frame_index_ % options_.ungated_write_interval == 0;
   }
-  Clock::time_point start = Clock::now();
+  TimingClock::time_point start = TimingClock::now();
   if (write_short) segmenter_->WriteShortTerm(frame, observed);
   if (write_long) {
     segmenter_->WriteLongTerm(frame, FullResolutionMask(verified.render, observed.mask.size()),
@@ -391,7 +361,7 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
   const bool probe = frame_index_ - last_probe_frame_ >= options_.similarity_probe_interval && write_bank;
   const bool anchor = frame_index_ - last_anchor_frame_ >= options_.bank_write_interval && write_bank;
   if (!probe && !anchor) return;
-  start = Clock::now();
+  start = TimingClock::now();
   const Descriptor descriptor = ComputeDescriptor(observed.mask, frame.depth, frame.intrinsics, options_.template_bank);
   if (descriptor.size() > 0) {
     if (probe) {
@@ -403,7 +373,7 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
       last_probe_frame_ = frame_index_;
     }
     if (anchor) {
-      const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, BoxCentre(observed.mask));
+      const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, MaskBoxCentre(observed.mask));
       online_bank_.AddAnchor(descriptor, compensation.transpose() * pose.rotation);
       last_anchor_frame_ = frame_index_;
     }
@@ -424,14 +394,14 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   const Rigid3d predicted = Predict();
 
   // 2D: propagate the mask around the predicted silhouette.
-  Clock::time_point start = Clock::now();
+  TimingClock::time_point start = TimingClock::now();
   const MaskRender predicted_render = mask_renderer_.Render(predicted, frame.intrinsics);
   Charge(result.module_ms, "mask_render", start);
   const double motion_px =
       previous.translation.z() > 0.0 && predicted.translation.z() > 0.0
           ? (frame.intrinsics.Project(predicted.translation) - frame.intrinsics.Project(previous.translation)).norm()
           : 0.0;
-  start = Clock::now();
+  start = TimingClock::now();
   const Segmentation observed = segmenter_->Propagate(
       frame, predicted_render, ViewDirectionInObj(predicted, center_in_obj_),
       std::max(options_.min_search_margin_px, 1.5 * motion_px));
@@ -454,7 +424,7 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   const double tau_track = Threshold(precision_, options_.precision_track);
   bool snapped = false;
   if (options_.use_snap && best.agreement.precision < tau_track && observed.area >= options_.snap_min_area_px) {
-    start = Clock::now();
+    start = TimingClock::now();
     const std::optional<Rigid3d> proposal = SnapProposal(frame, observed, previous);
     Charge(result.module_ms, "snap", start);
     if (proposal) {
@@ -501,12 +471,12 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
     }
     WriteMemories(frame, observed, best, result);
     if (best.refined.converged) {
-      start = Clock::now();
+      start = TimingClock::now();
       refiner_.UpdateAppearance(frame, pose);
       Charge(result.module_ms, "appearance", start);
     }
   }
-  start = Clock::now();
+  start = TimingClock::now();
   const RankScore rank = ranker_.Score(frame, best.render, refiner_.histograms(), observed.mask);
   Charge(result.module_ms, "rank", start);
   result.score = rank.score;
@@ -540,7 +510,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     // object has diverged; it must not win by a lucky overlap.
     const double moved = (hypothesis.refined.cam_from_obj.translation - initial.translation).norm();
     if (from_retrieval && moved > options_.max_recovery_shift_diameters * diameter_) return;
-    const Clock::time_point start = Clock::now();
+    const TimingClock::time_point start = TimingClock::now();
     const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
     Charge(result.module_ms, "rank", start);
     hypotheses.emplace_back(std::move(hypothesis), rank);
@@ -551,11 +521,11 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   // as the pose explains the mask again (the classical note's occlusion coasting).
   if (options_.local_hypothesis) {
     const Rigid3d last = history_.back();
-    Clock::time_point start = Clock::now();
+    TimingClock::time_point start = TimingClock::now();
     const MaskRender render = mask_renderer_.Render(last, frame.intrinsics);
     Charge(result.module_ms, "mask_render", start);
     if (!render.empty()) {
-      start = Clock::now();
+      start = TimingClock::now();
       const Segmentation local = segmenter_->Propagate(
           frame, render, ViewDirectionInObj(last, center_in_obj_), 2.0 * options_.min_search_margin_px);
       Charge(result.module_ms, "segment", start);
@@ -567,7 +537,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   // blobs by colour likelihood, which often ranks the target low; the descriptor's best
   // similarity in either bank (a blob shaped like a view of the object) orders them instead,
   // and the best recovery_masks of them get hypotheses.
-  Clock::time_point start = Clock::now();
+  TimingClock::time_point start = TimingClock::now();
   const std::vector<Segmentation> masks = segmenter_->Search(frame, options_.search_candidates);
   Charge(result.module_ms, "search", start);
   struct Candidate {
@@ -576,7 +546,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     double similarity;
   };
   std::vector<Candidate> ranked;
-  start = Clock::now();
+  start = TimingClock::now();
   for (const Segmentation& mask : masks) {
     Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
     if (descriptor.size() == 0) continue;
@@ -592,7 +562,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   for (const Candidate& candidate : ranked) {
     const Segmentation& mask = *candidate.mask;
     const Descriptor& descriptor = candidate.descriptor;
-    const double surface_depth = MedianDepth(frame.depth, mask.mask);
+    const double surface_depth = MedianDepthInMask(frame.depth, mask.mask);
     // The centre's depth: behind the median surface depth, or from the mask's scale against
     // the last well-tracked view when the mask has no depth (beyond the sensor's range).
     const double depth = surface_depth > 0.0
@@ -601,7 +571,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     if (!(depth > 0.0)) continue;
     // Each bank's top K, each held to its own threshold; the wider offline sweep when none
     // passes (our stand-in for the paper's spherical fallback).
-    start = Clock::now();
+    start = TimingClock::now();
     std::vector<TemplateMatch> candidates;
     const double offline_floor = Threshold(offline_similarity_, options_.similarity_offline);
     const double online_floor = Threshold(online_similarity_, options_.similarity_online);
@@ -614,7 +584,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     if (candidates.empty()) candidates = offline_bank_->TopK(descriptor, options_.fallback_k);
     Charge(result.module_ms, "retrieval", start);
 
-    const Eigen::Vector2d centre = BoxCentre(mask.mask);
+    const Eigen::Vector2d centre = MaskBoxCentre(mask.mask);
     const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, centre);
     const Eigen::Vector3d centre_in_cam = depth * frame.intrinsics.BackProject(centre, 1.0);
     for (const TemplateMatch& match : candidates) {

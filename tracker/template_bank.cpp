@@ -10,6 +10,7 @@
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
 #include "dataset/renderer.h"
+#include "tracker/mask_statistics.h"
 #include "tracker/viewpoint_model.h"
 
 namespace rrbench {
@@ -142,7 +143,7 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
 
   // The crop: the bounding square about the box centre (image coordinates), padded.
   const int size = options.crop_size;
-  const Eigen::Vector2d center(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
+  const Eigen::Vector2d center = RectCentre(box);
   const double side = std::max(box.width, box.height) * (1.0 + 2.0 * options.crop_padding);
   const double step = side / size;  // image pixels per crop pixel
   const int samples = std::clamp(static_cast<int>(std::ceil(step)), 1, kMaxSamplesPerAxis);

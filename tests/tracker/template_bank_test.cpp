@@ -9,6 +9,7 @@
 
 #include "dataset/input_error.h"
 #include "dataset/random.h"
+#include "tracker/mask_statistics.h"
 #include "tracker/synthetic_scene.h"
 
 namespace rrbench {
@@ -43,11 +44,6 @@ double BoxRotationError(const Eigen::Matrix3d& estimate, const Eigen::Matrix3d& 
     best = std::min(best, RotationAngle(estimate, truth * flip));
   }
   return best;
-}
-
-Eigen::Vector2d MaskCenter(const cv::Mat& mask) {
-  const cv::Rect box = cv::boundingRect(mask);
-  return {box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1)};
 }
 
 /// The pose of an object seen at `pixel`, `range` metres along its ray, that looks like
@@ -249,7 +245,7 @@ TEST_CASE("Offline retrieval with viewpoint compensation finds tof-sensor views 
     const Rigid3d cam_from_obj(rng.UniformRotation(), k.BackProject(pixel, rng.Uniform(0.45, 0.6)));
     const TestView view = scene.Render(cam_from_obj, k, Tof(), 100 + trial);
     const Descriptor query = ObservedDescriptor(view, bank.options());
-    const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskCenter(view.visible_mask));
+    const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskBoxCentre(view.visible_mask));
     double best = M_PI, best_uncompensated = M_PI;
     for (const TemplateMatch& match : bank.TopK(query, 5)) {
       best = std::min(best, BoxRotationError(compensation * match.rotation, cam_from_obj.rotation));
@@ -384,7 +380,7 @@ TEST_CASE("Template bank timings and retrieval accuracy", "[.template_bank_bench
     start = Clock::now();
     const std::vector<TemplateMatch> matches = bank.TopK(query, 5);
     topk_ms += milliseconds(Clock::now() - start);
-    const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskCenter(view.visible_mask));
+    const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskBoxCentre(view.visible_mask));
     double best = M_PI, best_uncompensated = M_PI;
     for (size_t i = 0; i < matches.size(); ++i) {
       const double error = BoxRotationError(compensation * matches[i].rotation, cam_from_obj.rotation);
@@ -417,7 +413,7 @@ TEST_CASE("Template bank timings and retrieval accuracy", "[.template_bank_bench
         view.visible_mask.col(column).setTo(0);
       }
       const Descriptor query = ObservedDescriptor(view, options);
-      const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskCenter(view.visible_mask));
+      const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskBoxCentre(view.visible_mask));
       double best = M_PI;
       for (const TemplateMatch& match : bank.TopK(query, 5)) {
         best = std::min(best, BoxRotationError(compensation * match.rotation, cam_from_obj.rotation));
