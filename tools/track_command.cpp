@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <opencv2/core/utility.hpp>
 #include <thread>
 #include <tuple>
 
@@ -99,9 +100,25 @@ std::vector<FrameResult> TrackEpisode(const EpisodeJob& job, const ObjectModel& 
   return results;
 }
 
+/// Runs OpenCV on the calling thread while it lives. A tracker runs on one thread so that its
+/// FPS is honest; OpenCV's own worker pool would add threads behind it, and it made RRTrack's
+/// results depend on how parallel episodes were scheduled (the low bits of a pose, then whole
+/// tracks).
+class SingleThreadedOpenCv {
+ public:
+  SingleThreadedOpenCv() : previous_(cv::getNumThreads()) { cv::setNumThreads(1); }
+  ~SingleThreadedOpenCv() { cv::setNumThreads(previous_); }
+  SingleThreadedOpenCv(const SingleThreadedOpenCv&) = delete;
+  SingleThreadedOpenCv& operator=(const SingleThreadedOpenCv&) = delete;
+
+ private:
+  int previous_;
+};
+
 }  // namespace
 
 TrackSummary TrackBenchmark(const TrackOptions& options) {
+  const SingleThreadedOpenCv single_threaded_opencv;
   nlohmann::json config = {{"type", options.tracker}};
   std::string source = "--tracker";
   if (!options.config.empty()) {
