@@ -25,10 +25,15 @@ constexpr int kTileWidth = 16;   // a task covers 16 x 8 pixels
 constexpr int kTileHeight = 8;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
-/// Up to eight rays of one packet, in the frame of the scene they are cast into.
+/// Up to sixteen rays of one packet, in the frame of the scene they are cast into.
+///
+/// Inactive lanes must still hold finite rays: Debian's Embree is built with assertions, and on a
+/// CPU without AVX-512 it splits a 16-ray packet into two of 8 and asserts that every ray of each
+/// half is valid, inactive lanes included (uninitialised lanes aborted generation with
+/// `all(valid, ray.valid())`). Zero-initialised lanes are valid and are never read back.
 struct RayBlock {
-  alignas(64) float org[3][kLanes];
-  alignas(64) float dir[3][kLanes];
+  alignas(64) float org[3][kLanes] = {};
+  alignas(64) float dir[3][kLanes] = {};
   alignas(64) int valid[kLanes];  // -1 active, 0 inactive (Embree's packet convention)
   int column[kLanes];
   int row[kLanes];
