@@ -39,6 +39,8 @@ endif()
 target_compile_definitions(rrbench_build_options INTERFACE
   RRBENCH_VERSION="${PROJECT_VERSION}")
 
+include(cmake/rrbench_rooms.cmake)
+
 add_subdirectory(dataset)
 add_subdirectory(tracker)
 add_subdirectory(metrics)

@@ -1,9 +1,15 @@
-# The data model and everything that makes or reads episodes.
-file(GLOB RRBENCH_DATASET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(rrbench_dataset ${RRBENCH_DATASET_SOURCES})
+# The data model and everything that makes or reads episodes, in six rooms. The links are the data
+# flow: core <- bop, render <- engine <- scenarios <- generator; render never sees bop.
+add_subdirectory(core)
+add_subdirectory(bop)
+add_subdirectory(render)
+add_subdirectory(engine)
+add_subdirectory(scenarios)
+add_subdirectory(generator)
+
+# Everything of dataset/, for the command line and the tests.
+add_library(rrbench_dataset INTERFACE)
 add_library(rrbench::dataset ALIAS rrbench_dataset)
-target_include_directories(rrbench_dataset PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(rrbench_dataset PRIVATE RRBENCH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
-target_link_libraries(rrbench_dataset
-  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc nlohmann_json::nlohmann_json
-  PRIVATE rrbench_build_options opencv_imgcodecs assimp::assimp embree OpenEXR::OpenEXR TBB::tbb Threads::Threads)
+target_link_libraries(rrbench_dataset INTERFACE
+  rrbench::dataset_core rrbench::dataset_bop rrbench::dataset_render rrbench::dataset_engine
+  rrbench::dataset_scenarios rrbench::dataset_generator)

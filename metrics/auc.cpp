@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "dataset/input_error.h"
+#include "dataset/core/input_error.h"
 
 namespace rrbench::metrics {
 

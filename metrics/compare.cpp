@@ -5,7 +5,7 @@
 #include <map>
 #include <set>
 
-#include "dataset/input_error.h"
+#include "dataset/core/input_error.h"
 
 namespace rrbench::metrics {
 

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <set>
 
-#include "dataset/atomic_file.h"
-#include "dataset/bop_models.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/bop/bop_models.h"
 
 namespace rrbench::metrics {
 

@@ -2,8 +2,8 @@
 
 #include <set>
 
-#include "dataset/input_error.h"
-#include "dataset/json_io.h"
+#include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 #include "metrics/results_loading.h"
 #include "metrics/runtime.h"
 #include "metrics/scores_json.h"

@@ -5,8 +5,8 @@
 #include <sstream>
 #include <tbb/parallel_for.h>
 
-#include "dataset/atomic_file.h"
-#include "dataset/input_error.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/core/input_error.h"
 
 namespace rrbench::metrics {
 

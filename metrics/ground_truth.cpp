@@ -1,8 +1,8 @@
 #include "metrics/ground_truth.h"
 
-#include "dataset/bop_scene.h"
-#include "dataset/input_error.h"
-#include "dataset/json_io.h"
+#include "dataset/bop/bop_scene.h"
+#include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 
 namespace rrbench::metrics {
 

@@ -6,9 +6,9 @@
 #include <tuple>
 #include <vector>
 
-#include "dataset/benchmark_info.h"
-#include "dataset/episodes.h"
-#include "dataset/rigid3.h"
+#include "dataset/bop/benchmark_info.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/core/rigid3.h"
 
 namespace rrbench::metrics {
 

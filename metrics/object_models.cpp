@@ -1,9 +1,9 @@
 #include "metrics/object_models.h"
 
-#include "dataset/bop_models.h"
-#include "dataset/input_error.h"
-#include "dataset/mesh_io.h"
-#include "dataset/surface_sampling.h"
+#include "dataset/bop/bop_models.h"
+#include "dataset/core/input_error.h"
+#include "dataset/core/mesh_io.h"
+#include "dataset/core/surface_sampling.h"
 
 namespace rrbench::metrics {
 

@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "dataset/atomic_file.h"
+#include "dataset/core/atomic_file.h"
 
 namespace rrbench::metrics {
 

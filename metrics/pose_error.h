@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "dataset/rigid3.h"
+#include "dataset/core/rigid3.h"
 
 namespace rrbench::metrics {
 

@@ -1,8 +1,8 @@
 #include "metrics/report.h"
 
-#include "dataset/atomic_file.h"
-#include "dataset/input_error.h"
-#include "dataset/json_io.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 #include "metrics/plots.h"
 #include "metrics/scores_json.h"
 

@@ -1,6 +1,6 @@
 #include "metrics/rescoring.h"
 
-#include "dataset/json_io.h"
+#include "dataset/core/json_io.h"
 #include "metrics/scores_json.h"
 
 namespace rrbench::metrics {

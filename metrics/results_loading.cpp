@@ -6,8 +6,8 @@
 #include <set>
 #include <sstream>
 
-#include "dataset/atomic_file.h"
-#include "dataset/input_error.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/core/input_error.h"
 
 namespace rrbench::metrics {
 

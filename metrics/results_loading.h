@@ -6,7 +6,7 @@
 #include <tuple>
 #include <vector>
 
-#include "dataset/results_io.h"
+#include "dataset/bop/results_io.h"
 #include "metrics/ground_truth.h"
 
 namespace rrbench::metrics {

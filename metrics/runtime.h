@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "dataset/results_io.h"
+#include "dataset/bop/results_io.h"
 
 namespace rrbench::metrics {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dataset/json_io.h"
+#include "dataset/core/json_io.h"
 
 namespace rrbench::metrics {
 

@@ -4,9 +4,9 @@ include(Catch)
 add_library(rrbench_catch_main OBJECT catch_main.cpp)
 target_link_libraries(rrbench_catch_main PUBLIC Catch2::Catch2)
 
-# Tests mirror the library folders: tests/<folder>/*_test.cpp build rrbench_<folder>_tests.
+# Tests mirror the library folders: tests/<folder>/<room>/*_test.cpp build rrbench_<folder>_tests.
 function(rrbench_add_test_folder folder)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(NOT sources)
     return()
   endif()

@@ -7,21 +7,21 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "dataset/benchmark_info.h"
-#include "dataset/bop_models.h"
-#include "dataset/bop_scene.h"
-#include "dataset/embree_scene.h"
-#include "dataset/episodes.h"
-#include "dataset/mesh_io.h"
-#include "dataset/model_info.h"
-#include "dataset/primitive_meshes.h"
-#include "dataset/random.h"
-#include "dataset/renderer.h"
-#include "dataset/sensor_model.h"
+#include "dataset/bop/benchmark_info.h"
+#include "dataset/bop/bop_models.h"
+#include "dataset/bop/bop_scene.h"
+#include "dataset/render/embree_scene.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/core/mesh_io.h"
+#include "dataset/core/model_info.h"
+#include "dataset/core/primitive_meshes.h"
+#include "dataset/core/random.h"
+#include "dataset/render/renderer.h"
+#include "dataset/render/sensor_model.h"
 #include "tools/command.h"
-#include "tracker/mask_renderer.h"
-#include "tracker/pose_refiner.h"
-#include "tracker/ranker.h"
+#include "tracker/refine/mask_renderer.h"
+#include "tracker/refine/pose_refiner.h"
+#include "tracker/refine/ranker.h"
 
 namespace rrbench::tools {
 namespace {

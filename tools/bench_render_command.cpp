@@ -3,7 +3,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "dataset/render_benchmark.h"
+#include "dataset/engine/render_benchmark.h"
 #include "tools/command.h"
 
 namespace rrbench::tools {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "dataset/results_io.h"
+#include "dataset/bop/results_io.h"
 #include "tools/command.h"
 #include "tools/track_runner.h"
 

@@ -2,8 +2,8 @@
 #include <iostream>
 #include <memory>
 
-#include "dataset/atomic_file.h"
-#include "dataset/json_io.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/core/json_io.h"
 #include "metrics/compare.h"
 #include "tools/command.h"
 

@@ -5,7 +5,7 @@
 #include <optional>
 #include <thread>
 
-#include "dataset/benchmark_generator.h"
+#include "dataset/generator/benchmark_generator.h"
 #include "tools/command.h"
 #include "tools/progress_bar.h"
 

@@ -1,7 +1,7 @@
 #include <iostream>
 #include <memory>
 
-#include "dataset/folder_summary.h"
+#include "dataset/bop/folder_summary.h"
 #include "tools/command.h"
 
 namespace rrbench::tools {

@@ -3,7 +3,7 @@
 #include <exception>
 #include <iostream>
 
-#include "dataset/input_error.h"
+#include "dataset/core/input_error.h"
 #include "tools/command.h"
 
 int main(int argc, char** argv) {

@@ -4,16 +4,16 @@
 #include <memory>
 #include <sstream>
 
-#include "dataset/atomic_file.h"
-#include "dataset/benchmark_generator.h"
-#include "dataset/json_io.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/generator/benchmark_generator.h"
+#include "dataset/core/json_io.h"
 #include "metrics/evaluation.h"
 #include "metrics/report.h"
 #include "metrics/tables.h"
 #include "tools/command.h"
 #include "tools/progress_bar.h"
 #include "tools/track_runner.h"
-#include "tracker/tracker_factory.h"
+#include "tracker/factory/tracker_factory.h"
 
 namespace rrbench::tools {
 

@@ -12,18 +12,18 @@
 #include <thread>
 #include <tuple>
 
-#include "dataset/benchmark_info.h"
-#include "dataset/bop_models.h"
-#include "dataset/bop_scene.h"
-#include "dataset/episodes.h"
-#include "dataset/input_error.h"
-#include "dataset/json_io.h"
-#include "dataset/mesh_io.h"
-#include "dataset/results_io.h"
+#include "dataset/bop/benchmark_info.h"
+#include "dataset/bop/bop_models.h"
+#include "dataset/bop/bop_scene.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
+#include "dataset/core/mesh_io.h"
+#include "dataset/bop/results_io.h"
 #include "tools/command.h"
 #include "tools/progress_bar.h"
 #include "tools/track_runner.h"
-#include "tracker/tracker_factory.h"
+#include "tracker/factory/tracker_factory.h"
 
 namespace rrbench::tools {
 namespace {

@@ -1,9 +1,12 @@
-# The Tracker interface, its implementations and their parts (refiner, viewpoint model, mask
-# renderer, ranker). Depends on dataset's data model and renderer only.
-file(GLOB RRBENCH_TRACKER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(rrbench_tracker ${RRBENCH_TRACKER_SOURCES})
+# The Tracker interface, its implementations and their parts, in five rooms. Every tracker room
+# uses dataset/core and dataset/render only: no tracker sees BOP files, scenarios or the generator.
+add_subdirectory(core)
+add_subdirectory(refine)
+add_subdirectory(rrtrack)
+add_subdirectory(baselines)
+add_subdirectory(factory)
+
+# Everything of tracker/, for the command line and the tests.
+add_library(rrbench_tracker INTERFACE)
 add_library(rrbench::tracker ALIAS rrbench_tracker)
-target_include_directories(rrbench_tracker PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rrbench_tracker
-  PUBLIC rrbench::dataset
-  PRIVATE rrbench_build_options opencv_imgproc)
+target_link_libraries(rrbench_tracker INTERFACE rrbench::tracker_factory)

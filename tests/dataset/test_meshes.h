@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "dataset/mesh.h"
+#include "dataset/core/mesh.h"
 
 namespace rrbench::testing {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "dataset/input_error.h"
-#include "dataset/random.h"
+#include "dataset/core/input_error.h"
+#include "dataset/core/random.h"
 
 namespace rrbench::metrics {
 namespace {

@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
-#include "dataset/atomic_file.h"
-#include "dataset/json_io.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/core/json_io.h"
 #include "metrics/metrics_benchmark.h"
 #include "metrics/scores_json.h"
 #include "support/run_command.h"

@@ -2,7 +2,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "dataset/input_error.h"
+#include "dataset/core/input_error.h"
 
 namespace rrbench::metrics {
 namespace {

@@ -5,15 +5,15 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "dataset/atomic_file.h"
-#include "dataset/benchmark_info.h"
-#include "dataset/bop_models.h"
-#include "dataset/bop_scene.h"
-#include "dataset/episodes.h"
-#include "dataset/json_io.h"
-#include "dataset/mesh_io.h"
-#include "dataset/primitive_meshes.h"
-#include "dataset/results_io.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/bop/benchmark_info.h"
+#include "dataset/bop/bop_models.h"
+#include "dataset/bop/bop_scene.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/core/json_io.h"
+#include "dataset/core/mesh_io.h"
+#include "dataset/core/primitive_meshes.h"
+#include "dataset/bop/results_io.h"
 #include "support/run_command.h"
 
 namespace rrbench::metrics {

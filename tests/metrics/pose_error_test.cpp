@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dataset/model_info.h"
-#include "dataset/random.h"
+#include "dataset/core/model_info.h"
+#include "dataset/core/random.h"
 
 namespace rrbench::metrics {
 namespace {

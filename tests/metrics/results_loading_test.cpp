@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "dataset/atomic_file.h"
-#include "dataset/input_error.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/core/input_error.h"
 #include "metrics/frame_errors.h"
 #include "support/temporary_directory.h"
 

@@ -2,10 +2,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "dataset/benchmark_info.h"
-#include "dataset/bop_scene.h"
-#include "dataset/episodes.h"
-#include "dataset/results_io.h"
+#include "dataset/bop/benchmark_info.h"
+#include "dataset/bop/bop_scene.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/bop/results_io.h"
 #include "support/run_command.h"
 
 namespace rrbench {

@@ -2,18 +2,18 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "dataset/benchmark_info.h"
-#include "dataset/bop_models.h"
-#include "dataset/bop_scene.h"
-#include "dataset/embree_scene.h"
-#include "dataset/episodes.h"
-#include "dataset/atomic_file.h"
-#include "dataset/json_io.h"
-#include "dataset/mesh_io.h"
-#include "dataset/primitive_meshes.h"
-#include "dataset/renderer.h"
-#include "dataset/results_io.h"
-#include "dataset/sensor_model.h"
+#include "dataset/bop/benchmark_info.h"
+#include "dataset/bop/bop_models.h"
+#include "dataset/bop/bop_scene.h"
+#include "dataset/render/embree_scene.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/core/atomic_file.h"
+#include "dataset/core/json_io.h"
+#include "dataset/core/mesh_io.h"
+#include "dataset/core/primitive_meshes.h"
+#include "dataset/render/renderer.h"
+#include "dataset/bop/results_io.h"
+#include "dataset/render/sensor_model.h"
 #include "support/run_command.h"
 
 namespace rrbench {

@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "dataset/embree_scene.h"
-#include "dataset/frame.h"
-#include "dataset/material.h"
-#include "dataset/model_info.h"
-#include "dataset/primitive_meshes.h"
-#include "dataset/random.h"
-#include "dataset/renderer.h"
-#include "dataset/sensor_model.h"
+#include "dataset/render/embree_scene.h"
+#include "dataset/core/frame.h"
+#include "dataset/render/material.h"
+#include "dataset/core/model_info.h"
+#include "dataset/core/primitive_meshes.h"
+#include "dataset/core/random.h"
+#include "dataset/render/renderer.h"
+#include "dataset/render/sensor_model.h"
 
 namespace rrbench::testing {
 

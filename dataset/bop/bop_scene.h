@@ -1,0 +1,111 @@
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "dataset/core/frame.h"
+#include "dataset/core/intrinsics.h"
+#include "dataset/core/rigid3.h"
+
+namespace rrbench {
+
+/// One image's entry of scene_camera.json, in metres (BOP stores millimetres).
+struct CameraInfo {
+  Intrinsics intrinsics;            ///< width and height from the entry, camera*.json or the images
+  double depth_scale = 1.0;         ///< depth image value * depth_scale = millimetres
+  std::optional<Rigid3d> cam_from_world;  ///< from cam_R_w2c, cam_t_w2c when present
+  nlohmann::json extra = nlohmann::json::object();  ///< other keys, kept for writing back
+};
+
+/// One object instance's entry of scene_gt.json. Its gt index is its position in the image's list.
+struct GtPose {
+  int obj_id = 0;
+  Rigid3d cam_from_obj;  ///< metres
+  nlohmann::json extra = nlohmann::json::object();
+};
+
+/// One entry of scene_gt_info.json, as bop_toolkit's calc_gt_info defines it. Boxes are
+/// [x, y, width, height] in pixels; (-1, -1, -1, -1) when empty.
+struct GtInfo {
+  std::array<int, 4> bbox_obj = {-1, -1, -1, -1};
+  std::array<int, 4> bbox_visib = {-1, -1, -1, -1};
+  int px_count_all = 0;    ///< pixels of the object alone, on bop_toolkit's canvas three times the
+                           ///< image (so a silhouette cut by the image border counts whole)
+  int px_count_valid = 0;  ///< of the object-alone pixels inside the image, those with measured depth
+  int px_count_visib = 0;  ///< pixels where the object is visible
+  double visib_fract = 0.0;
+  nlohmann::json extra = nlohmann::json::object();
+};
+
+/// The JSON files of a BOP scene folder (images are read on demand).
+///
+/// Image ids are the keys of the maps. scene_gt_info.json is optional: `gt_info` is empty when the
+/// file is absent, and otherwise has, for each image, one entry per entry of `gt`.
+struct BopScene {
+  std::map<int, CameraInfo> cameras;
+  std::map<int, std::vector<GtPose>> gt;
+  std::map<int, std::vector<GtInfo>> gt_info;
+};
+
+/// How depth images are stored.
+enum class DepthFormat {
+  kPng16,  ///< depth/NNNNNN.png, uint16, value * depth_scale = mm (BOP)
+  kExr32,  ///< depth/NNNNNN.exr, one float32 channel "Z", value * depth_scale = mm (rrbench option)
+};
+
+/// Tolerance on |R^T R - I| (max entry) and |det R - 1| for rotations read from files.
+constexpr double kRotationFileTolerance = 1e-4;
+
+/// Reads scene_camera.json, scene_gt.json and (if present) scene_gt_info.json of `scene_dir`.
+/// Throws InputError naming the file and the key path for a missing file, malformed JSON, a
+/// missing or ill-typed field, or a rotation that is not orthonormal (kRotationFileTolerance).
+BopScene ReadBopScene(const std::filesystem::path& scene_dir);
+
+/// Writes the scene's JSON files atomically (gt_info only when it is not empty). Poses are
+/// written in millimetres with round-trip precision.
+void WriteBopSceneJson(const BopScene& scene, const std::filesystem::path& scene_dir);
+
+/// Path of an image of a scene: kind is "rgb", "depth", "mask" or "mask_visib"; `gt_index` only
+/// for masks. `extension` includes the dot.
+std::filesystem::path BopImagePath(const std::filesystem::path& scene_dir, const std::string& kind,
+                                   int image_id, int gt_index = -1,
+                                   const std::string& extension = ".png");
+
+/// The colour image (8-bit BGR) of an image id, from rgb/NNNNNN.png or .jpg. When `expected`
+/// has a size, the image must have it. Throws InputError for a missing or unreadable image or a
+/// wrong size.
+cv::Mat ReadRgb(const std::filesystem::path& scene_dir, int image_id,
+                const Intrinsics* expected = nullptr);
+
+/// Depth in metres (CV_32F, 0 where there is no measurement) from depth/NNNNNN.png (uint16) or
+/// .exr, scaled by `depth_scale`. Same checks as ReadRgb.
+cv::Mat ReadDepth(const std::filesystem::path& scene_dir, int image_id, double depth_scale,
+                  const Intrinsics* expected = nullptr);
+
+/// The RGB-D frame of `image_id` as a tracker sees it: its camera from scene_camera.json (which
+/// must hold the image), colour and depth read and checked against that camera's size.
+Frame ReadFrame(const std::filesystem::path& scene_dir, const BopScene& scene, int image_id);
+
+/// A mask (CV_8U, 0 or 255) from mask/ (amodal, `visible` false) or mask_visib/.
+cv::Mat ReadMask(const std::filesystem::path& scene_dir, int image_id, int gt_index, bool visible,
+                 const Intrinsics* expected = nullptr);
+
+/// Writers, each atomic. `rgb` is 8-bit BGR; `depth` CV_32F metres (0 = none); masks CV_8U, any
+/// non-zero value is written as 255. Depth beyond the uint16 range at this depth_scale throws.
+void WriteRgb(const std::filesystem::path& scene_dir, int image_id, const cv::Mat& rgb);
+void WriteDepth(const std::filesystem::path& scene_dir, int image_id, const cv::Mat& depth,
+                double depth_scale, DepthFormat format = DepthFormat::kPng16);
+void WriteMask(const std::filesystem::path& scene_dir, int image_id, int gt_index, bool visible,
+               const cv::Mat& mask);
+
+/// The depth image of `depth` (metres) as the uint16 values written to PNG at `depth_scale`
+/// (rounded to nearest); throws InputError when a value does not fit.
+cv::Mat DepthToUint16(const cv::Mat& depth, double depth_scale);
+
+}  // namespace rrbench

@@ -1,0 +1,231 @@
+#include "dataset/generator/benchmark_generator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "dataset/core/atomic_file.h"
+#include "dataset/bop/bop_models.h"
+#include "dataset/bop/bop_scene.h"
+#include "dataset/generator/contact_sheet.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/engine/generator.h"
+#include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
+#include "dataset/core/mesh_io.h"
+#include "dataset/core/random.h"
+#include "dataset/scenarios/scenario_builder.h"
+
+#ifndef RRBENCH_VERSION
+#define RRBENCH_VERSION "unknown"
+#endif
+
+namespace rrbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kMarker = ".rrbench_generation.json";
+
+struct PlannedVideo {
+  int family = 0;
+  int scene_id = 0;
+  fs::path scene_dir;
+  VideoBuild build;
+};
+
+std::string SceneFolderName(int scene_id) {
+  char name[16];
+  std::snprintf(name, sizeof(name), "%06d", scene_id);
+  return name;
+}
+
+// Refuses an output folder that holds anything but an earlier run of the same preset and seed.
+void ClaimOutput(const fs::path& out, const std::string& preset, uint64_t seed) {
+  std::error_code error;
+  const nlohmann::json marker = {{"preset", preset}, {"seed", seed}};
+  if (fs::exists(out, error)) {
+    if (!fs::is_directory(out, error)) throw InputError(out.string(), "", "expected a folder for the benchmark (it is a file)");
+    const bool empty = fs::directory_iterator(out, error) == fs::directory_iterator();
+    if (!empty) {
+      const fs::path marker_path = out / kMarker;
+      const std::string expectation = "expected a missing or empty folder, or an earlier generation of preset '" +
+                                      preset + "' with seed " + std::to_string(seed) + " to resume";
+      if (!fs::exists(marker_path, error)) throw InputError(out.string(), "", expectation + " (this folder holds other files)");
+      const nlohmann::json found = ReadJsonFile(marker_path);
+      if (found != marker) throw InputError(out.string(), "", expectation + " (found " + found.dump() + ")");
+      return;
+    }
+  }
+  WriteFileAtomically(out / kMarker, marker.dump() + "\n");
+}
+
+}  // namespace
+
+SceneEpisodes AnnotateScene(const fs::path& scene_dir, const EventAnnotationOptions& options, int& next_episode,
+                            int& next_event) {
+  const BopScene scene = ReadBopScene(scene_dir);
+  SceneEpisodes result;
+  if (scene.gt.empty()) return result;
+  const std::vector<GtPose>& first = scene.gt.begin()->second;
+  for (size_t gt_index = 0; gt_index < first.size(); ++gt_index) {
+    std::vector<VisibilitySample> samples;
+    for (const auto& [image_id, infos] : scene.gt_info) {
+      const GtInfo& info = infos.at(gt_index);
+      VisibilitySample sample;
+      sample.image_id = image_id;
+      sample.px_count_visib = info.px_count_visib;
+      sample.px_count_unclipped = info.px_count_all;
+      sample.px_count_all = info.extra.value("px_count_in_image", info.px_count_all);
+      samples.push_back(sample);
+    }
+    EpisodeInfo episode;
+    episode.obj_id = first[gt_index].obj_id;
+    episode.gt_index = static_cast<int>(gt_index);
+    if (!FindEpisode(samples, options, episode)) continue;
+    episode.episode_id = next_episode++;
+    const std::vector<LostReappearEvent> events = FindEvents(samples, episode, options, next_event);
+    next_event += static_cast<int>(events.size());
+    result.episodes.push_back(episode);
+    result.events.insert(result.events.end(), events.begin(), events.end());
+  }
+  return result;
+}
+
+BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const GenerateOptions& options) {
+  const uint64_t seed = options.seed.value_or(preset.seed);
+  AssetLibrary assets(options.assets_dir);
+  for (const PresetFamily& family : preset.families) {
+    for (const auto& [name, file] : family.script.asset_files) {
+      assets.AddFile(name, file.mesh, file.options, family.script.source.string());
+    }
+  }
+  // Plan every video first (cheap, deterministic), then render them.
+  std::vector<PlannedVideo> videos;
+  int scene_id = 1;
+  for (size_t family = 0; family < preset.families.size(); ++family) {
+    const PresetFamily& entry = preset.families[family];
+    for (const VideoSpec& spec : entry.videos) {
+      PlannedVideo video;
+      video.family = static_cast<int>(family);
+      video.scene_id = scene_id;
+      video.scene_dir = out / entry.script.family / SceneFolderName(scene_id);
+      video.build = BuildVideo(entry.script, spec, DeriveSeed(seed, static_cast<uint64_t>(scene_id)), assets);
+      videos.push_back(std::move(video));
+      ++scene_id;
+    }
+  }
+  ClaimOutput(out, preset.name, seed);
+
+  GenerateProgress progress;
+  progress.videos_total = static_cast<int>(videos.size());
+  for (const PlannedVideo& video : videos) progress.frames_total += video.build.description.frame_count();
+  std::mutex progress_mutex;
+  auto report = [&](bool video_done) {
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (video_done) {
+      ++progress.videos_done;
+    } else {
+      ++progress.frames_done;
+    }
+    if (options.progress) options.progress(progress);
+  };
+
+  const int jobs = std::max(1, std::min(options.jobs, static_cast<int>(videos.size())));
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<size_t> next{0};
+  std::vector<std::exception_ptr> failures(jobs);
+  std::vector<std::thread> workers;
+  for (int job = 0; job < jobs; ++job) {
+    workers.emplace_back([&, job] {
+      try {
+        for (size_t index = next++; index < videos.size(); index = next++) {
+          const PlannedVideo& video = videos[index];
+          GeneratorOptions generator;
+          generator.render_threads = std::max(1, static_cast<int>(hardware) / jobs);
+          generator.on_frame = [&] { report(false); };
+          GenerateScene(video.build.description, video.scene_dir, generator);
+          report(true);
+        }
+      } catch (...) {
+        failures[job] = std::current_exception();
+      }
+    });
+  }
+  for (std::thread& worker : workers) worker.join();
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+
+  // Annotation, in scene order so that episode and event ids count up through the benchmark.
+  BenchmarkInfo info;
+  info.preset = preset.name;
+  info.seed = seed;
+  info.generator_version = RRBENCH_VERSION;
+  info.families.resize(preset.families.size());
+  int next_episode = 0, next_event = 0;
+  std::map<int, std::string> tracked;  // obj_id -> asset name
+  std::map<std::string, int64_t> frames_per_family;
+  double max_grasp_error = 0.0;
+  for (const PlannedVideo& video : videos) {
+    const PresetFamily& entry = preset.families[video.family];
+    FamilyInfo& family = info.families[video.family];
+    family.name = entry.script.family;
+    family.sensor = entry.script.sensor.ToJson();
+    family.scene_ids.push_back(video.scene_id);
+    const SceneEpisodes episodes = AnnotateScene(video.scene_dir, entry.script.annotation, next_episode, next_event);
+    WriteSceneEpisodes(episodes, video.scene_dir);
+    ++family.videos;
+    family.episodes += static_cast<int>(episodes.episodes.size());
+    family.events += static_cast<int>(episodes.events.size());
+    frames_per_family[family.name] += video.build.description.frame_count();
+    max_grasp_error = std::max(max_grasp_error, video.build.max_grasp_error);
+    for (const EpisodeInfo& episode : episodes.episodes) {
+      if (std::find(family.obj_ids.begin(), family.obj_ids.end(), episode.obj_id) == family.obj_ids.end()) {
+        family.obj_ids.push_back(episode.obj_id);
+      }
+    }
+    const SceneDescription& description = video.build.description;
+    for (const SceneObject& object : description.objects) {
+      if (object.obj_id <= 0) continue;
+      const std::string& name = description.mesh_names[object.mesh];
+      const auto existing = tracked.find(object.obj_id);
+      if (existing != tracked.end() && existing->second != name) {
+        throw InputError(entry.script.source.string(), name, "expected an asset name whose obj_id (" +
+                                                                 std::to_string(object.obj_id) + ") differs from " + existing->second);
+      }
+      tracked[object.obj_id] = name;
+      info.objects[object.obj_id] = ObjectInfo{name, family.name};
+    }
+    if (options.contact_sheets) WriteImageAtomically(video.scene_dir / "contact_sheet.png", MakeContactSheet(video.scene_dir));
+  }
+  for (FamilyInfo& family : info.families) {
+    std::sort(family.obj_ids.begin(), family.obj_ids.end());
+    family.extra["frames"] = frames_per_family[family.name];
+  }
+  info.extra["franka_max_grasp_error_m"] = max_grasp_error;
+
+  // Models of the tracked objects, in millimetres as BOP keeps them.
+  std::map<int, ModelInfo> model_infos;
+  const fs::path models_dir = out / "models";
+  for (const auto& [obj_id, name] : tracked) {
+    const Asset& asset = assets.Get(name);
+    const fs::path ply = ModelPath(models_dir, obj_id);
+    std::string texture_file;
+    if (!asset.mesh.texture.empty()) {
+      texture_file = ply.stem().string() + ".png";
+      WriteImageAtomically(models_dir / texture_file, asset.mesh.texture);
+    }
+    WritePly(asset.mesh, ply, texture_file);
+    model_infos[obj_id] = ComputeModelInfo(asset.mesh);
+  }
+  WriteModelsInfo(model_infos, models_dir);
+  WriteBenchmarkInfo(info, out);
+  return info;
+}
+
+}  // namespace rrbench

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "dataset/bop/benchmark_info.h"
+#include "dataset/bop/episodes.h"
+#include "dataset/scenarios/visibility_events.h"
+#include "dataset/scenarios/scenario_script.h"
+
+namespace rrbench {
+
+/// Progress of a benchmark generation, reported after every frame.
+struct GenerateProgress {
+  int64_t frames_done = 0;
+  int64_t frames_total = 0;
+  int videos_done = 0;
+  int videos_total = 0;
+};
+
+/// Options of GenerateBenchmark (none changes the bytes written, except `seed`).
+struct GenerateOptions {
+  std::optional<uint64_t> seed;            ///< replaces the preset's seed
+  int jobs = 1;                            ///< videos generated at once
+  std::filesystem::path assets_dir;        ///< real meshes that replace procedural assets by name
+  bool contact_sheets = true;              ///< contact_sheet.png in every scene folder
+  std::function<void(const GenerateProgress&)> progress;  ///< called from worker threads, serialised
+};
+
+/// The episodes and lost-reappear events of a generated scene folder, from the visibility in its
+/// scene_gt_info.json (px_count_visib, px_count_all over the extended canvas, and rrbench's
+/// px_count_in_image), by FindEpisode and FindEvents for every object instance. Ids count on from
+/// `next_episode` and `next_event`, which are advanced.
+SceneEpisodes AnnotateScene(const std::filesystem::path& scene_dir, const EventAnnotationOptions& options,
+                            int& next_episode, int& next_event);
+
+/// Generates every video of `preset` into `out`: `<out>/<family>/<scene_id>/` BOP scene folders
+/// with episodes.json (and a contact sheet), `<out>/models/` with the tracked objects' PLY files
+/// and models_info.json, and `<out>/benchmark.json`, written last. Scene ids count from 1 over
+/// the families in preset order. Video k draws everything from DeriveSeed(seed, scene id), so the
+/// same preset and seed give the same bytes, whatever `jobs` is.
+///
+/// `out` must be missing, empty, or an unfinished or finished generation of the same preset and
+/// seed (then complete frames are kept and the rest is made: a resumed run gives the same bytes
+/// as an uninterrupted one). Anything else is refused with InputError, so nothing a user made is
+/// overwritten.
+BenchmarkInfo GenerateBenchmark(const Preset& preset, const std::filesystem::path& out, const GenerateOptions& options);
+
+}  // namespace rrbench

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "dataset/render/material.h"
+#include "dataset/core/mesh.h"
+#include "dataset/core/mesh_io.h"
+
+namespace rrbench {
+
+/// A mesh with the appearance it is rendered with.
+struct Asset {
+  std::string name;
+  Mesh mesh;          ///< metres, object frame (see each asset's frame below)
+  Material material;
+};
+
+/// The procedural assets of the three scenario families, built to real dimensions, each with its
+/// own appearance (docs/scenarios.md lists names, sizes and sources):
+/// - YCB objects of the paper's Franka table, resting on z = 0 with their centre over the origin:
+///   foam_brick, cracker_box, sugar_box, tomato_soup_can, mustard_bottle, tuna_fish_can,
+///   gelatin_box, potted_meat_can;
+/// - quadcopters quad1, quad2 (different size, arm layout, colours), centred, rotors up (+z),
+///   nose along +x;
+/// - Dingo robots dingo_black, dingo_blue, dingo_purple, dingo_red, dingo_teal, dingo_yellow,
+///   wheels on z = 0, front along +x;
+/// - ring_gate (a torus in the x-z plane, the opening facing +y, bottom of its post on z = 0);
+/// - table (top surface at z = 0, legs below), factory_floor, lab_floor (planes at z = 0).
+/// Asset names are resolved against `assets_dir` first: a file NAME.ply/.obj/.glb/.gltf/.stl/.dae
+/// there replaces the procedural asset (loaded with `file_options`; extensions tried in that
+/// order; the file's own colours or texture, else the default Material), so users with the real
+/// YCB models can use them. Names that are not procedural may also come from such a file.
+class AssetLibrary {
+ public:
+  explicit AssetLibrary(std::filesystem::path assets_dir = {}, MeshLoadOptions file_options = {});
+
+  /// The asset called `name`, built (or loaded) once and cached. Throws InputError naming
+  /// `source` (a scenario file and key path) for an unknown name, listing the known ones.
+  const Asset& Get(const std::string& name, const std::string& source = "");
+
+  /// Makes `name` load from `path` with `options` (a scenario script's "assets" entry); it takes
+  /// precedence over assets_dir and the procedural asset. Throws InputError naming `source` when
+  /// `name` is already bound to another file or was already built.
+  void AddFile(const std::string& name, const std::filesystem::path& path, const MeshLoadOptions& options,
+               const std::string& source = "");
+
+  /// Every procedural asset name.
+  static std::vector<std::string> ProceduralNames();
+
+ private:
+  std::filesystem::path assets_dir_;
+  MeshLoadOptions file_options_;
+  std::map<std::string, std::pair<std::filesystem::path, MeshLoadOptions>> files_;
+  std::map<std::string, Asset> cache_;
+};
+
+/// A procedural asset by name (no file lookup). Throws InputError for an unknown name.
+Asset MakeProceduralAsset(const std::string& name, const std::string& source = "");
+
+/// A box obstacle of edge lengths `size` (metres, x y z) standing on z = 0 and centred over the
+/// origin (factory crates, walls), named "obstacle_box", with a colour drawn by `seed` from an
+/// industrial palette and horizontal stripes (a kStripes material). The same seed gives the same
+/// asset. Throws std::invalid_argument unless every edge is finite and positive.
+Asset MakeObstacleBox(const Eigen::Vector3d& size, uint64_t seed);
+
+/// Meshes of the Franka Emika Panda in its link frames (dataset/panda_kinematics.h): entry i
+/// (0..7) is rigid with PandaKinematics::LinkFrames()[i] — "panda_link1".."panda_link7" and
+/// "panda_hand" (the flange with the Franka Hand body, z = 0.005-0.0584 m along the flange axis)
+/// — and entry 8 "panda_link0", the base, in the base frame. Each link spans from its frame's
+/// origin to the next one's, so at any joint angles the parts placed by LinkFrames() touch.
+/// Plausible sizes (radius 0.055 m), white with dark joint rings; per-vertex colours.
+std::vector<Asset> MakePandaLinks();
+/// One finger of the Franka Hand, "panda_finger", in the tool-centre-point frame of a closed
+/// hand (PandaKinematics::ToolCentrePoint): a pad 0.02 (x) by 0.018 (y) by 0.045 (z) m, inner face
+/// on y = 0, reaching to y = +0.018, tip on z = 0, back to z = -0.045 where the hand body ends.
+/// With the hand open by w per finger, one finger is this mesh at tcp * (0, w, 0) and the other
+/// this mesh turned by pi about z at tcp * (0, -w, 0).
+Asset MakePandaFinger();
+
+}  // namespace rrbench

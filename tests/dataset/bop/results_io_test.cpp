@@ -1,0 +1,82 @@
+#include "dataset/bop/results_io.h"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+
+#include "dataset/core/input_error.h"
+#include "dataset/core/random.h"
+#include "support/temporary_directory.h"
+
+namespace rrbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<FrameResult> MakeResults() {
+  Rng rng(31);
+  std::vector<FrameResult> results;
+  for (int im_id = 0; im_id < 5; ++im_id) {
+    FrameResult result;
+    result.scene_id = 2;
+    result.im_id = im_id;
+    result.obj_id = 7;
+    result.episode_id = 1;
+    result.score = rng.Uniform();
+    if (im_id != 3) {
+      result.cam_from_obj = Rigid3d(rng.UniformRotation(), Eigen::Vector3d(rng.Uniform(-1, 1), 0.1, rng.Uniform(0.5, 2)));
+    }
+    result.time_s = 0.0123 + im_id * 1e-4;
+    result.state = im_id == 3 ? "lost" : "tracking";
+    result.module_ms = {{"refine", 1.25}, {"segment", 0.75}};
+    result.signals = {{"P", 0.9}, {"S", 0.8}, {"H", 0.1}};
+    results.push_back(result);
+  }
+  return results;
+}
+
+TEST_CASE("Results round trip through the BOP CSV and the JSONL", "[results_io]") {
+  testing::TemporaryDirectory temporary;
+  const std::vector<FrameResult> results = MakeResults();
+  WriteBopResultsCsv(results, temporary.path() / "method_bench-test.csv");
+  const std::vector<FrameResult> csv = ReadBopResultsCsv(temporary.path() / "method_bench-test.csv");
+  REQUIRE(csv.size() == 4);  // the frame without a pose has no row
+  CHECK(csv[3].im_id == 4);
+  CHECK((csv[3].cam_from_obj->ToMatrix() - results[4].cam_from_obj->ToMatrix()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(csv[0].time_s == results[0].time_s);
+
+  WriteResultsJsonl(results, temporary.path() / "results.jsonl");
+  const std::vector<FrameResult> jsonl = ReadResultsJsonl(temporary.path() / "results.jsonl");
+  REQUIRE(jsonl.size() == 5);
+  CHECK_FALSE(jsonl[3].cam_from_obj.has_value());
+  CHECK(jsonl[3].state == "lost");
+  CHECK(jsonl[2].module_ms == results[2].module_ms);
+  CHECK(jsonl[2].signals == results[2].signals);
+  CHECK(jsonl[2].episode_id == 1);
+  CHECK((jsonl[4].cam_from_obj->translation - results[4].cam_from_obj->translation).norm() < 1e-12);
+}
+
+TEST_CASE("A broken BOP results CSV names the line and the column", "[results_io]") {
+  testing::TemporaryDirectory temporary;
+  const fs::path path = temporary.path() / "bad.csv";
+  const std::string header = "scene_id,im_id,obj_id,score,R,t,time\n";
+  const std::string good = "1,0,5,0.9,1 0 0 0 1 0 0 0 1,10 20 500,0.01\n";
+  auto error_for = [&](const std::string& body) -> std::string {
+    std::ofstream(path, std::ios::trunc) << header << good << body;
+    try {
+      ReadBopResultsCsv(path);
+    } catch (const InputError& error) {
+      return error.what();
+    }
+    return "";
+  };
+  CHECK(error_for("").empty());
+  CHECK_THAT(error_for("1,1,5,0.9,1 0 0 0 1 0 0 0 1,10 20 500\n"), Catch::Contains("line 3") && Catch::Contains("7 columns"));
+  CHECK_THAT(error_for("1,1,5,0.9,1 0 0 0 1 0 0 0 nan,10 20 500,0.01\n"), Catch::Contains("line 3: R") && Catch::Contains("finite"));
+  CHECK_THAT(error_for("1,1,5,0.9,1 0 0 0 2 0 0 0 1,10 20 500,0.01\n"), Catch::Contains("line 3: R") && Catch::Contains("orthonormal"));
+  CHECK_THAT(error_for("1,1,5,0.9,1 0 0 0 1 0 0 0 1,10 20,0.01\n"), Catch::Contains("line 3: t") && Catch::Contains("3 numbers"));
+  CHECK_THAT(error_for("1,x,5,0.9,1 0 0 0 1 0 0 0 1,10 20 30,0.01\n"), Catch::Contains("line 3: im_id"));
+  CHECK_THAT(error_for("1,1.5,5,0.9,1 0 0 0 1 0 0 0 1,10 20 30,0.01\n"), Catch::Contains("line 3: im_id") && Catch::Contains("integer"));
+}
+
+}  // namespace
+}  // namespace rrbench

@@ -1,0 +1,393 @@
+#include "dataset/scenarios/scenario_assets.h"
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include "dataset/core/input_error.h"
+#include "dataset/scenarios/panda_kinematics.h"
+#include "dataset/core/random.h"
+#include "dataset/render/renderer.h"
+#include "dataset/core/surface_sampling.h"
+#include "support/temporary_directory.h"
+
+namespace rrbench {
+namespace {
+
+Eigen::AlignedBox3d Bounds(const Asset& asset) { return BoundingBox(asset.mesh.vertices); }
+
+bool SameMesh(const Mesh& a, const Mesh& b) {
+  if (a.vertices != b.vertices || a.triangles != b.triangles || a.normals != b.normals ||
+      a.colors != b.colors || a.uvs != b.uvs || a.texture.size() != b.texture.size()) {
+    return false;
+  }
+  return a.texture.empty() || cv::countNonZero(a.texture.reshape(1) != b.texture.reshape(1)) == 0;
+}
+
+// Smallest distance between two point sets (brute force; a few hundred points each).
+double SetDistance(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : a) {
+    for (const Eigen::Vector3d& q : b) best = std::min(best, (p - q).squaredNorm());
+  }
+  return std::sqrt(best);
+}
+
+std::vector<Eigen::Vector3d> SurfacePointsIn(const Mesh& mesh, const Rigid3d& world_from_mesh,
+                                             uint64_t seed) {
+  std::vector<Eigen::Vector3d> points = SampleSurface(mesh, 1500, seed).points;
+  for (Eigen::Vector3d& point : points) point = world_from_mesh * point;
+  return points;
+}
+
+TEST_CASE("Every procedural asset builds a valid mesh with unit normals and colours in [0, 1]", "[assets]") {
+  const std::vector<std::string> names = AssetLibrary::ProceduralNames();
+  REQUIRE(names.size() == 20);
+  for (const std::string& name : names) {
+    INFO(name);
+    const Asset asset = MakeProceduralAsset(name);
+    CHECK(asset.name == name);
+    REQUIRE_NOTHROW(asset.mesh.Check(name));
+    REQUIRE_NOTHROW(asset.material.Check(name));
+    REQUIRE(asset.mesh.normals.size() == asset.mesh.vertices.size());
+    for (const Eigen::Vector3d& normal : asset.mesh.normals) REQUIRE(normal.norm() == Approx(1.0).margin(1e-9));
+    for (const Eigen::Vector3d& color : asset.mesh.colors) {
+      REQUIRE(color.minCoeff() >= 0.0);
+      REQUIRE(color.maxCoeff() <= 1.0);
+    }
+    if (!asset.mesh.texture.empty()) {
+      REQUIRE(asset.mesh.uvs.size() == asset.mesh.vertices.size());
+      for (const Eigen::Vector2d& uv : asset.mesh.uvs) {
+        REQUIRE(uv.minCoeff() >= 0.0);
+        REQUIRE(uv.maxCoeff() <= 1.0);
+      }
+    }
+    CHECK(asset.mesh.triangles.size() <= 3000);
+    CHECK(SurfaceArea(asset.mesh) > 0.0);
+  }
+}
+
+TEST_CASE("YCB objects have their published sizes, rest on z = 0 and are centred over the origin", "[assets]") {
+  // Calli et al. 2015, Table 1 (x, y, z as placed; docs/scenarios.md "## Assets").
+  const std::map<std::string, Eigen::Vector3d> sizes = {
+      {"foam_brick", {0.050, 0.075, 0.050}},      {"cracker_box", {0.158, 0.060, 0.210}},
+      {"sugar_box", {0.089, 0.038, 0.175}},       {"tomato_soup_can", {0.066, 0.066, 0.101}},
+      {"mustard_bottle", {0.085, 0.050, 0.175}},  {"tuna_fish_can", {0.085, 0.085, 0.033}},
+      {"gelatin_box", {0.085, 0.073, 0.028}},     {"potted_meat_can", {0.097, 0.050, 0.082}},
+  };
+  for (const auto& [name, size] : sizes) {
+    INFO(name);
+    const Eigen::AlignedBox3d box = Bounds(MakeProceduralAsset(name));
+    CHECK((box.sizes() - size).cwiseAbs().maxCoeff() < 0.002);
+    CHECK(box.min().z() == Approx(0.0).margin(1e-9));
+    CHECK(std::abs(box.center().x()) < 0.002);
+    CHECK(std::abs(box.center().y()) < 0.002);
+  }
+}
+
+TEST_CASE("Printed packages carry a texture, multi-coloured assets colour every vertex", "[assets]") {
+  for (const char* name : {"cracker_box", "sugar_box", "gelatin_box", "potted_meat_can",
+                           "tomato_soup_can", "tuna_fish_can", "factory_floor", "lab_floor"}) {
+    INFO(name);
+    const Asset asset = MakeProceduralAsset(name);
+    REQUIRE_FALSE(asset.mesh.texture.empty());
+    // More than one colour is printed on it.
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(asset.mesh.texture.reshape(1), mean, deviation);
+    CHECK(deviation[0] > 5.0);
+  }
+  for (const char* name : {"mustard_bottle", "quad1", "quad2", "dingo_red", "ring_gate", "table"}) {
+    INFO(name);
+    const Asset asset = MakeProceduralAsset(name);
+    REQUIRE(asset.mesh.colors.size() == asset.mesh.vertices.size());
+    double spread = 0.0;
+    for (const Eigen::Vector3d& color : asset.mesh.colors) {
+      spread = std::max(spread, (color - asset.mesh.colors.front()).norm());
+    }
+    CHECK(spread > 0.1);
+  }
+}
+
+TEST_CASE("Dingo robots have the published footprint, stand on their wheels and differ only in colour", "[assets]") {
+  const Asset black = MakeProceduralAsset("dingo_black");
+  for (const char* colour : {"black", "blue", "purple", "red", "teal", "yellow"}) {
+    const std::string name = std::string("dingo_") + colour;
+    INFO(name);
+    const Asset dingo = MakeProceduralAsset(name);
+    const Eigen::AlignedBox3d box = Bounds(dingo);
+    CHECK(box.sizes().x() == Approx(0.681).margin(0.002));
+    CHECK(box.sizes().y() == Approx(0.531).margin(0.002));
+    CHECK(box.max().z() == Approx(0.274).margin(0.002));
+    CHECK(box.min().z() == Approx(0.0).margin(1e-9));
+    CHECK(std::abs(box.center().x()) < 1e-9);
+    CHECK(std::abs(box.center().y()) < 1e-9);
+    CHECK(dingo.mesh.vertices == black.mesh.vertices);
+    if (name != "dingo_black") CHECK(dingo.mesh.colors != black.mesh.colors);
+  }
+  // The front is told from the back: the sensor mast stands in the front half.
+  const Mesh& mesh = black.mesh;
+  double mast_x = 0.0;
+  int mast_vertices = 0;
+  for (const Eigen::Vector3d& vertex : mesh.vertices) {
+    if (vertex.z() > 0.2) mast_x += vertex.x(), ++mast_vertices;
+  }
+  REQUIRE(mast_vertices > 0);
+  CHECK(mast_x / mast_vertices > 0.1);
+}
+
+TEST_CASE("The ring gate has a 1.0 m opening centred 1.5 m above the foot of its post", "[assets]") {
+  const Asset gate = MakeProceduralAsset("ring_gate");
+  const Eigen::AlignedBox3d box = Bounds(gate);
+  CHECK(box.min().z() == Approx(0.0).margin(1e-9));
+  CHECK(box.max().z() == Approx(1.5 + 0.6).margin(0.002));
+  CHECK(box.sizes().x() == Approx(1.2).margin(0.002));
+  CHECK(box.sizes().y() == Approx(0.4).margin(0.002));  // the foot plate; the ring is 0.1 m deep
+  double opening = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& vertex : gate.mesh.vertices) {
+    opening = std::min(opening, std::hypot(vertex.x(), vertex.z() - 1.5));
+  }
+  CHECK(2.0 * opening == Approx(1.0).margin(0.002));
+}
+
+// Renders one asset (obj_id 1) seen from a camera at `eye` whose axes in the world are the
+// columns of `world_from_cam_rotation`; 64 x 64 pixels, the optical axis through pixel (32, 32).
+RenderOutput RenderAsset(const Asset& asset, const Eigen::Matrix3d& world_from_cam_rotation,
+                         const Eigen::Vector3d& eye, double focal) {
+  EmbreeScene scene;
+  const int instance = scene.AddInstance(scene.AddMesh(asset.mesh, asset.name), 1, asset.material);
+  scene.SetPose(instance, Rigid3d(world_from_cam_rotation, eye).Inverse());
+  scene.Commit();
+  Intrinsics intrinsics;
+  intrinsics.fx = intrinsics.fy = focal;
+  intrinsics.cx = intrinsics.cy = 32.0;
+  intrinsics.width = intrinsics.height = 64;
+  RenderOptions options;
+  options.object_masks = false;
+  options.shadows = false;
+  Lighting lighting;
+  lighting.lights = {DirectionalLight{{0.0, 0.0, 1.0}, {0.8, 0.8, 0.8}}};  // from the camera
+  return Renderer(scene, RendererOptions{1}).Render(intrinsics, lighting, options);
+}
+
+TEST_CASE("Rendered: the ring gate is open in the middle and the cracker box shows its print", "[assets]") {
+  {
+    // From 3 m in front (+y), looking along -y at the ring centre: 1 pixel = 0.05 m there.
+    Eigen::Matrix3d world_from_cam;
+    world_from_cam.col(0) = -Eigen::Vector3d::UnitX();
+    world_from_cam.col(1) = -Eigen::Vector3d::UnitZ();
+    world_from_cam.col(2) = -Eigen::Vector3d::UnitY();
+    const RenderOutput render =
+        RenderAsset(MakeProceduralAsset("ring_gate"), world_from_cam, {0, 3, 1.5}, 60.0);
+    for (const cv::Point& inside : {cv::Point(32, 32), cv::Point(23, 32), cv::Point(32, 41)}) {
+      CHECK(render.depth.at<float>(inside) == 0.0f);
+    }
+    for (const cv::Point& on_ring : {cv::Point(21, 32), cv::Point(43, 32), cv::Point(32, 21)}) {
+      CHECK(render.depth.at<float>(on_ring) == Approx(3.0).margin(0.06));
+    }
+  }
+  {
+    // The front (-y) face of the cracker box from 0.6 m: its red and its yellow print both show.
+    Eigen::Matrix3d world_from_cam;
+    world_from_cam.col(0) = Eigen::Vector3d::UnitX();
+    world_from_cam.col(1) = -Eigen::Vector3d::UnitZ();
+    world_from_cam.col(2) = Eigen::Vector3d::UnitY();
+    const RenderOutput render =
+        RenderAsset(MakeProceduralAsset("cracker_box"), world_from_cam, {0, -0.6, 0.105}, 150.0);
+    int red = 0, yellow = 0;
+    for (int row = 0; row < 64; ++row) {
+      for (int column = 0; column < 64; ++column) {
+        if (render.depth.at<float>(row, column) == 0.0f) continue;
+        const cv::Vec3f rgb = render.rgb.at<cv::Vec3f>(row, column);
+        if (rgb[0] > 2.5 * rgb[1] && rgb[0] > 2.5 * rgb[2]) ++red;
+        if (rgb[1] > 0.6 * rgb[0] && rgb[0] > 2.5 * rgb[2]) ++yellow;
+      }
+    }
+    CHECK(red > 100);
+    CHECK(yellow > 100);
+  }
+}
+
+TEST_CASE("Table and floors: the working surface is z = 0", "[assets]") {
+  const Eigen::AlignedBox3d table = Bounds(MakeProceduralAsset("table"));
+  CHECK(table.max().z() == Approx(0.0).margin(1e-9));
+  CHECK(table.min().z() == Approx(-0.75).margin(1e-9));
+  CHECK(table.sizes().x() == Approx(1.2).margin(1e-9));
+  CHECK(table.sizes().y() == Approx(0.8).margin(1e-9));
+  for (const auto& [name, size] : std::map<std::string, double>{{"factory_floor", 14.0}, {"lab_floor", 6.0}}) {
+    INFO(name);
+    const Eigen::AlignedBox3d floor = Bounds(MakeProceduralAsset(name));
+    CHECK(floor.sizes().x() == Approx(size));
+    CHECK(floor.sizes().y() == Approx(size));
+    CHECK(floor.sizes().z() == 0.0);
+    CHECK(floor.min().z() == 0.0);
+  }
+}
+
+TEST_CASE("The two quadcopters differ in size and layout: quad1 is an X, quad2 a + with skids", "[assets]") {
+  const Asset quad1 = MakeProceduralAsset("quad1"), quad2 = MakeProceduralAsset("quad2");
+  const Eigen::AlignedBox3d box1 = Bounds(quad1), box2 = Bounds(quad2);
+  // X: rotors centred at 0.125 m along the diagonals, radius 0.064 m.
+  CHECK(box1.sizes().x() == Approx(2 * (0.125 / std::sqrt(2.0) + 0.064)).margin(0.002));
+  // +: rotors 0.175 m out along x and y, radius 0.115 m.
+  CHECK(box2.sizes().x() == Approx(2 * (0.175 + 0.115)).margin(0.002));
+  CHECK(box2.sizes().z() > box1.sizes().z() + 0.05);  // landing skids
+  // Rotors up: the highest point of each is a rotor disc above the centre.
+  CHECK(box1.max().z() > 0.02);
+  CHECK(box2.max().z() > 0.02);
+  CHECK(quad1.mesh.colors.front() != quad2.mesh.colors.front());
+}
+
+TEST_CASE("Procedural assets are deterministic", "[assets]") {
+  for (const std::string& name : AssetLibrary::ProceduralNames()) {
+    INFO(name);
+    CHECK(SameMesh(MakeProceduralAsset(name).mesh, MakeProceduralAsset(name).mesh));
+  }
+  const std::vector<Asset> first = MakePandaLinks(), second = MakePandaLinks();
+  REQUIRE(first.size() == second.size());
+  for (size_t i = 0; i < first.size(); ++i) CHECK(SameMesh(first[i].mesh, second[i].mesh));
+  CHECK(SameMesh(MakeObstacleBox({1, 2, 1.5}, 7).mesh, MakeObstacleBox({1, 2, 1.5}, 7).mesh));
+}
+
+TEST_CASE("An unknown asset name fails naming the source and listing the known names", "[assets]") {
+  try {
+    MakeProceduralAsset("banana", "scenes/mini.json: objects[2].asset");
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    CHECK(error.file() == "scenes/mini.json: objects[2].asset");
+    CHECK(message.find("banana") != std::string::npos);
+    for (const std::string& name : AssetLibrary::ProceduralNames()) {
+      CHECK(message.find(name) != std::string::npos);
+    }
+  }
+  testing::TemporaryDirectory folder;
+  AssetLibrary library(folder.path());
+  try {
+    library.Get("banana", "scenes/x.json: robots[0].asset");
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    CHECK(message.find("scenes/x.json: robots[0].asset") != std::string::npos);
+    CHECK(message.find("dingo_teal") != std::string::npos);
+  }
+}
+
+TEST_CASE("The library caches assets and builds procedural ones without an assets folder", "[assets]") {
+  AssetLibrary library;
+  const Asset& first = library.Get("sugar_box");
+  const Asset& second = library.Get("sugar_box");
+  CHECK(&first == &second);
+  CHECK(SameMesh(first.mesh, MakeProceduralAsset("sugar_box").mesh));
+}
+
+TEST_CASE("A mesh file in the assets folder replaces the procedural asset", "[assets]") {
+  testing::TemporaryDirectory folder;
+  {
+    std::ofstream obj(folder.path() / "cracker_box.obj");
+    obj << "v 0 0 0\nv 0.1 0 0\nv 0 0.2 0\nv 0 0 0.3\n"
+           "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  }
+  AssetLibrary library(folder.path());
+  const Asset& loaded = library.Get("cracker_box");
+  CHECK(loaded.name == "cracker_box");
+  CHECK(loaded.mesh.triangles.size() == 4);
+  const Eigen::AlignedBox3d box = Bounds(loaded);
+  CHECK(box.sizes().x() == Approx(0.1));
+  CHECK(box.sizes().z() == Approx(0.3));
+  // A name that is not procedural can come from a file too.
+  std::filesystem::copy_file(folder.path() / "cracker_box.obj", folder.path() / "crate.obj");
+  CHECK(library.Get("crate").mesh.triangles.size() == 4);
+  // The file's units are honoured; bad load options fail at construction.
+  MeshLoadOptions negative;
+  negative.scale_to_metres = -1.0;
+  CHECK_THROWS_AS(AssetLibrary(folder.path(), negative), InputError);
+  MeshLoadOptions millimetres;
+  millimetres.scale_to_metres = 0.001;
+  AssetLibrary scaled(folder.path(), millimetres);
+  CHECK(Bounds(scaled.Get("cracker_box")).sizes().z() == Approx(0.0003));
+  // An unreadable file is an error naming the file, not a silent fallback.
+  testing::TemporaryDirectory broken;
+  { std::ofstream(broken.path() / "sugar_box.stl") << "not a mesh"; }
+  AssetLibrary broken_library(broken.path());
+  try {
+    broken_library.Get("sugar_box");
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    CHECK(std::string(error.what()).find("sugar_box.stl") != std::string::npos);
+  }
+  // Names without a file still resolve to the procedural asset.
+  CHECK(library.Get("sugar_box").mesh.triangles.size() == MakeProceduralAsset("sugar_box").mesh.triangles.size());
+}
+
+TEST_CASE("Obstacle boxes stand on z = 0 with their size and a seeded industrial colour", "[assets]") {
+  const Eigen::Vector3d size(1.2, 0.8, 2.0);
+  std::vector<Eigen::Vector3d> colours;
+  for (uint64_t seed = 0; seed < 12; ++seed) {
+    const Asset box = MakeObstacleBox(size, seed);
+    REQUIRE_NOTHROW(box.mesh.Check("obstacle"));
+    REQUIRE_NOTHROW(box.material.Check("obstacle"));
+    const Eigen::AlignedBox3d bounds = Bounds(box);
+    CHECK((bounds.sizes() - size).norm() < 1e-12);
+    CHECK(bounds.min().z() == Approx(0.0).margin(1e-12));
+    CHECK(box.material.procedural.kind == ProceduralTexture::Kind::kStripes);
+    colours.push_back(box.material.albedo);
+  }
+  std::sort(colours.begin(), colours.end(), [](const auto& a, const auto& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  CHECK(std::unique(colours.begin(), colours.end()) - colours.begin() >= 3);
+  CHECK_THROWS(MakeObstacleBox({1.0, -1.0, 1.0}, 1));
+}
+
+TEST_CASE("Panda links form a chain without gaps and the finger reaches the tool centre point", "[assets][panda]") {
+  const std::vector<Asset> links = MakePandaLinks();
+  REQUIRE(links.size() == 9);
+  for (const Asset& link : links) {
+    INFO(link.name);
+    REQUIRE_NOTHROW(link.mesh.Check(link.name));
+    REQUIRE_NOTHROW(link.material.Check(link.name));
+    CHECK(link.mesh.colors.size() == link.mesh.vertices.size());
+  }
+  const Asset finger = MakePandaFinger();
+  const Eigen::AlignedBox3d pad = Bounds(finger);
+  CHECK((pad.min() - Eigen::Vector3d(-0.01, 0.0, -0.045)).norm() < 1e-12);
+  CHECK((pad.max() - Eigen::Vector3d(0.01, 0.018, 0.0)).norm() < 1e-12);
+
+  // The chain must hold at every configuration, not only at the one the offsets were taken at.
+  Rng rng(8);
+  std::vector<PandaJoints> configurations = {PandaKinematics::ReadyJoints()};
+  for (int trial = 0; trial < 3; ++trial) {
+    PandaJoints joints;
+    for (int i = 0; i < 7; ++i) {
+      joints[i] = rng.Uniform(PandaKinematics::LowerLimits()[i], PandaKinematics::UpperLimits()[i]);
+    }
+    configurations.push_back(joints);
+  }
+  for (const PandaJoints& joints : configurations) {
+    const std::array<Rigid3d, 8> frames = PandaKinematics::LinkFrames(joints);
+    std::vector<std::vector<Eigen::Vector3d>> parts;
+    parts.push_back(SurfacePointsIn(links[8].mesh, Rigid3d::Identity(), 100));
+    for (int i = 0; i < 8; ++i) parts.push_back(SurfacePointsIn(links[i].mesh, frames[i], 101 + i));
+    const Rigid3d tcp = PandaKinematics::ToolCentrePoint(joints);
+    parts.push_back(SurfacePointsIn(finger.mesh, tcp, 120));
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      INFO("part " << i << " to part " << i + 1);
+      CHECK(SetDistance(parts[i], parts[i + 1]) < 0.01);
+    }
+    // The fingertip is at the tool centre point.
+    CHECK(SetDistance(parts.back(), {tcp.translation}) < 0.01);
+  }
+  // Each link also reaches the origin of the next joint frame (no link is a stub).
+  const std::array<Rigid3d, 8> ready = PandaKinematics::LinkFrames(PandaKinematics::ReadyJoints());
+  for (int i = 0; i < 7; ++i) {
+    INFO("link " << i + 1);
+    const std::vector<Eigen::Vector3d> points = SurfacePointsIn(links[i].mesh, ready[i], 200 + i);
+    CHECK(SetDistance(points, {ready[i + 1].translation}) < 0.07);
+  }
+}
+
+}  // namespace
+}  // namespace rrbench

@@ -1,0 +1,75 @@
+#include "dataset/scenarios/scenario_script.h"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+
+#include "dataset/core/input_error.h"
+#include "support/temporary_directory.h"
+
+namespace rrbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kScenes = fs::path(RRBENCH_TEST_DATA_DIR) / ".." / ".." / "scenes";
+
+std::string ErrorOf(const std::string& script_text) {
+  testing::TemporaryDirectory temporary;
+  const fs::path path = temporary / "script.json";
+  std::ofstream(path) << script_text;
+  try {
+    ReadScenarioScript(path);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST_CASE("The shipped presets and scripts read", "[scenario_script]") {
+  const Preset full = ReadPreset(kScenes / "full.json");
+  CHECK(full.name == "full");
+  REQUIRE(full.families.size() == 3);
+  size_t videos = 0;
+  for (const PresetFamily& family : full.families) videos += family.videos.size();
+  CHECK(videos == 22);  // the paper's Table I
+  const Preset mini = ReadPreset(kScenes / "mini.json");
+  CHECK(mini.families.size() == 3);
+  const ScenarioScript drone = ReadScenarioScript(kScenes / "drone" / "gates.json");
+  CHECK(drone.drone.limits.max_speed == 7.0);
+  CHECK(drone.drone.limits.max_acceleration == 15.0);
+  CHECK(drone.sensor.name() == "stereo");
+}
+
+TEST_CASE("A broken scenario script names the file and the key path", "[scenario_script]") {
+  CHECK_THAT(ErrorOf(R"({"family": "drone", "drone": {"max_sped": 7}})"),
+             Catch::Contains("script.json") && Catch::Contains("drone.max_sped") && Catch::Contains("unknown key"));
+  CHECK_THAT(ErrorOf(R"({"family": "drone", "drone": {"max_speed": -7}})"),
+             Catch::Contains("drone.max_speed") && Catch::Contains("positive"));
+  CHECK_THAT(ErrorOf(R"({"family": "drone", "drone": {"gates": []}})"), Catch::Contains("drone.gates"));
+  CHECK_THAT(ErrorOf(R"({"family": "drone", "drone": {"gates": [0, 0]}})"),
+             Catch::Contains("drone.gates") && Catch::Contains("at least one gate"));
+  CHECK_THAT(ErrorOf(R"({"family": "drone", "drone": {"layouts": ["spiral"]}})"), Catch::Contains("drone.layouts[0]"));
+  CHECK_THAT(ErrorOf(R"({"family": "franka", "dingo": {}})"), Catch::Contains("dingo"));
+  CHECK_THAT(ErrorOf(R"({"family": "submarine"})"), Catch::Contains("family"));
+  CHECK_THAT(ErrorOf(R"({"family": "dingo", "dingo": {"robots": 9}})"), Catch::Contains("dingo") && Catch::Contains("robots"));
+  CHECK_THAT(ErrorOf(R"({"family": "dingo", "sensor": {"type": "lidar"}})"), Catch::Contains("sensor.type"));
+  CHECK_THAT(ErrorOf(R"({"family": "dingo", "camera": {"vertical_fov_deg": 0}})"), Catch::Contains("camera.vertical_fov_deg"));
+  CHECK_THAT(ErrorOf(R"({"family": "franka", "assets": {"cracker_box": {"mesh": "nowhere/cracker.obj"}}})"),
+             Catch::Contains("assets.cracker_box.mesh") && Catch::Contains("missing"));
+  CHECK_THAT(ErrorOf(R"({"family": "franka", "annotation": {"lost_below": 0.5, "visible_above": 0.2}})"),
+             Catch::Contains("lost_below"));
+  CHECK(ErrorOf(R"({"family": "franka"})").empty());
+}
+
+TEST_CASE("A preset naming a missing script or an unknown video key is refused", "[scenario_script]") {
+  testing::TemporaryDirectory temporary;
+  std::ofstream(temporary / "preset.json") << R"({"preset": "p", "seed": 1, "families": [{"script": "gone.json", "videos": 1}]})";
+  CHECK_THROWS_WITH(ReadPreset(temporary / "preset.json"), Catch::Contains("families[0].script") && Catch::Contains("missing"));
+  std::ofstream(temporary / "ok.json") << R"({"family": "dingo"})";
+  std::ofstream(temporary / "preset.json", std::ios::trunc)
+      << R"({"preset": "p", "seed": 1, "families": [{"script": "ok.json", "videos": [{"colour": "red"}]}]})";
+  CHECK_THROWS_WITH(ReadPreset(temporary / "preset.json"), Catch::Contains("families[0].videos[0].colour"));
+}
+
+}  // namespace
+}  // namespace rrbench

@@ -1,0 +1,157 @@
+#include "tracker/refine/pose_refiner.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "dataset/core/random.h"
+#include "dataset/core/surface_sampling.h"
+#include "tracker/synthetic_scene.h"
+
+namespace rrbench {
+namespace {
+
+using testing::TestAsset;
+
+/// Errors of an estimate against the ground truth, as the acceptance criteria judge them.
+struct PoseErrors {
+  double translation = 0.0;  // metres, object origin
+  double rotation = 0.0;     // radians, modulo the asset's symmetry (0 for a sphere)
+  double add = 0.0;          // ADD, or ADD-S for a symmetric asset, metres
+};
+
+/// ADD-S over a finite point set has a floor of about half the point spacing (millimetres on
+/// these assets), too coarse for a 1 mm criterion. Symmetric assets are therefore judged by the
+/// stricter ADD under the best symmetry transform: the cylinder over rotations about its axis
+/// every 0.25 degree, the sphere by its centre (its whole rotation group is a symmetry).
+PoseErrors Errors(const TestAsset& asset, const std::vector<Eigen::Vector3d>& points,
+                  const Rigid3d& estimate, const Rigid3d& truth) {
+  PoseErrors errors;
+  errors.translation = (estimate.translation - truth.translation).norm();
+  auto add = [&](const Rigid3d& reference) {
+    double sum = 0.0;
+    for (const Eigen::Vector3d& p : points) sum += (estimate * p - reference * p).norm();
+    return sum / points.size();
+  };
+  switch (asset.symmetry) {
+    case TestAsset::Symmetry::kNone:
+      errors.rotation = RotationAngle(estimate.rotation, truth.rotation);
+      errors.add = add(truth);
+      break;
+    case TestAsset::Symmetry::kAxisZ: {
+      const double cosine = estimate.rotation.col(2).dot(truth.rotation.col(2));
+      errors.rotation = std::acos(std::clamp(cosine, -1.0, 1.0));
+      errors.add = 1e9;
+      for (const Rigid3d& symmetry : SymmetryTransformations(asset.info, 0.25 * M_PI / 180.0)) {
+        errors.add = std::min(errors.add, add(truth * symmetry));
+      }
+      break;
+    }
+    case TestAsset::Symmetry::kFull:
+      errors.rotation = 0.0;
+      errors.add = errors.translation;
+      break;
+  }
+  return errors;
+}
+
+struct TrialStats {
+  int trials = 0;
+  int successes = 0;
+  int converged = 0;
+  double worst_translation = 0.0;
+};
+
+TrialStats RunTrials(const TestAsset& asset, const SensorModel& sensor, double max_translation_error,
+                     double max_rotation_error, uint64_t seed) {
+  ViewpointModelOptions model_options;
+  model_options.n_divides = 3;
+  model_options.image_size = 160;
+  model_options.sphere_radius = 0.5;
+  auto model = std::make_shared<const ViewpointModel>(ViewpointModel::Build(asset.mesh, model_options));
+  const std::vector<Eigen::Vector3d> points = SampleSurface(asset.mesh, 200, 7).points;
+  testing::TestScene scene(asset);
+  const Intrinsics intrinsics = testing::TestIntrinsics();
+  Rng rng(seed);
+  TrialStats stats;
+  const int poses = 10, perturbations = 20;
+  for (int p = 0; p < poses; ++p) {
+    const Rigid3d truth = testing::RandomTestPose(rng);
+    const testing::TestView view = scene.Render(truth, intrinsics, sensor, DeriveSeed(seed, p));
+    PoseRefiner refiner(model, asset.info.diameter);
+    refiner.InitializeAppearance(view.frame, view.visible_mask);
+    for (int i = 0; i < perturbations; ++i) {
+      const Rigid3d initial = testing::Perturb(truth, 10.0 * M_PI / 180.0, 0.02, rng);
+      const RefineResult result = refiner.Refine(view.frame, initial);
+      const PoseErrors errors = Errors(asset, points, result.cam_from_obj, truth);
+      ++stats.trials;
+      stats.converged += result.converged;
+      const bool success = errors.translation < max_translation_error &&
+                           errors.rotation < max_rotation_error &&
+                           (asset.symmetry == TestAsset::Symmetry::kNone || errors.add < max_translation_error);
+      stats.successes += success;
+      stats.worst_translation = std::max(stats.worst_translation, errors.translation);
+    }
+  }
+  return stats;
+}
+
+// Acceptance (issue 6): at least 95% of 200 seeded trials (10 rendered poses x 20 perturbations
+// of up to 10 degrees and 2 cm) within 1 mm and 0.5 degrees on the perfect sensor, 5 mm and
+// 2 degrees on the tof sensor.
+TEST_CASE("PoseRefiner converges on perfect-sensor renders of every procedural asset",
+          "[pose_refiner]") {
+  SensorModel perfect;
+  for (const TestAsset& asset : testing::ProceduralAssets()) {
+    const TrialStats stats = RunTrials(asset, perfect, 0.001, 0.5 * M_PI / 180.0, 11);
+    INFO(asset.name << ": " << stats.successes << " of " << stats.trials
+                    << " within 1 mm and 0.5 deg, " << stats.converged << " flagged converged");
+    CHECK(stats.trials == 200);
+    CHECK(stats.successes >= 190);
+  }
+}
+
+TEST_CASE("PoseRefiner converges on tof-sensor renders of every procedural asset", "[pose_refiner]") {
+  SensorModel tof;
+  tof.kind = SensorModel::Kind::kTof;
+  for (const TestAsset& asset : testing::ProceduralAssets()) {
+    const TrialStats stats = RunTrials(asset, tof, 0.005, 2.0 * M_PI / 180.0, 12);
+    INFO(asset.name << ": " << stats.successes << " of " << stats.trials
+                    << " within 5 mm and 2 deg, " << stats.converged << " flagged converged");
+    CHECK(stats.trials == 200);
+    CHECK(stats.successes >= 190);
+  }
+}
+
+TEST_CASE("PoseRefiner without colour model or depth returns the initial pose flagged", "[pose_refiner]") {
+  const TestAsset asset = testing::ProceduralAssets()[0];
+  ViewpointModelOptions model_options;
+  model_options.n_divides = 1;
+  model_options.image_size = 96;
+  auto model = std::make_shared<const ViewpointModel>(ViewpointModel::Build(asset.mesh, model_options));
+  PoseRefiner refiner(model, asset.info.diameter);
+  Frame frame;
+  frame.intrinsics = testing::TestIntrinsics();
+  frame.rgb = cv::Mat(frame.intrinsics.height, frame.intrinsics.width, CV_8UC3, cv::Scalar(0, 0, 0));
+  frame.depth = cv::Mat(frame.intrinsics.height, frame.intrinsics.width, CV_32F, cv::Scalar(0));
+  const Rigid3d initial(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 0.5));
+  const RefineResult result = refiner.Refine(frame, initial);
+  CHECK_FALSE(result.converged);
+  CHECK(result.failure == "no data");
+  CHECK(result.cam_from_obj.translation.isApprox(initial.translation));
+  CHECK(result.cam_from_obj.rotation.allFinite());
+}
+
+TEST_CASE("PoseRefinerOptions rejects unknown keys and inconsistent levels", "[pose_refiner]") {
+  CHECK_THROWS_WITH(PoseRefinerOptions::FromJson({{"region_scale", {1}}}, "config.json"),
+                    Catch::Contains("region_scale"));
+  CHECK_THROWS_WITH(PoseRefinerOptions::FromJson({{"region_scales", {4, 2}}}, "config.json"),
+                    Catch::Contains("levels"));
+  const PoseRefinerOptions options = PoseRefinerOptions::FromJson({{"tukey_factor", 3.0}}, "config.json");
+  CHECK(options.tukey_factor == 3.0);
+  CHECK(PoseRefinerOptions::FromJson(options.ToJson(), "round trip").ToJson() == options.ToJson());
+}
+
+}  // namespace
+}  // namespace rrbench

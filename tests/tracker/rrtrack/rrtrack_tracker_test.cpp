@@ -1,0 +1,158 @@
+#include "tracker/rrtrack/rrtrack_tracker.h"
+
+#include <catch2/catch.hpp>
+
+#include "dataset/core/random.h"
+#include "dataset/core/surface_sampling.h"
+#include "tracker/synthetic_scene.h"
+#include "tracker/factory/tracker_factory.h"
+
+namespace rrbench {
+namespace {
+
+nlohmann::json SmallConfig(const std::string& type) {
+  return {{"type", type}, {"viewpoint_model", {{"n_divides", 2}, {"image_size", 128}}}};
+}
+
+/// ADD-S (mean closest-point distance), metres: the symmetric-aware error the recovery
+/// criterion uses.
+double AddS(const std::vector<Eigen::Vector3d>& points, const Rigid3d& estimate, const Rigid3d& truth) {
+  double sum = 0.0;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d e = estimate * p;
+    double best = 1e30;
+    for (const Eigen::Vector3d& q : points) best = std::min(best, (e - truth * q).squaredNorm());
+    sum += std::sqrt(best);
+  }
+  return sum / points.size();
+}
+
+/// A sequence in which the object moves slowly, leaves the view for `absent` frames and comes
+/// back elsewhere, turned by 40 degrees.
+struct Sequence {
+  std::vector<testing::TestView> views;
+  std::vector<bool> visible;
+};
+
+Sequence VanishAndReappear(const testing::TestAsset& asset, int before, int absent, int after) {
+  testing::TestScene scene(asset);
+  const Intrinsics camera = testing::TestIntrinsics();
+  SensorModel tof;
+  tof.kind = SensorModel::Kind::kTof;
+  Rng rng(31);
+  Rigid3d pose(rng.UniformRotation(), Eigen::Vector3d(-0.02, 0.0, 0.45));
+  Sequence sequence;
+  int frame = 0;
+  auto add = [&](const Rigid3d& shown, bool visible) {
+    sequence.views.push_back(scene.Render(shown, camera, tof, frame++));
+    sequence.visible.push_back(visible);
+  };
+  for (int i = 0; i <= before; ++i) {
+    add(pose, true);
+    pose = Rigid3d(pose.rotation * AxisAngleRotation(Eigen::Vector3d::UnitY(), 2.0 * M_PI / 180.0),
+                   pose.translation + Eigen::Vector3d(0.003, 0.001, 0.0));
+  }
+  const Rigid3d away(pose.rotation, Eigen::Vector3d(1.5, 0.0, 0.45));  // far out of view
+  for (int i = 0; i < absent; ++i) add(away, false);
+  pose = Rigid3d(pose.rotation * AxisAngleRotation(Eigen::Vector3d::UnitX(), 40.0 * M_PI / 180.0),
+                 Eigen::Vector3d(0.04, -0.02, 0.5));
+  for (int i = 0; i < after; ++i) {
+    add(pose, true);
+    pose = Rigid3d(pose.rotation, pose.translation + Eigen::Vector3d(-0.001, 0.0, 0.0));
+  }
+  return sequence;
+}
+
+TEST_CASE("rrtrack follows slow motion with high mask agreement", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const Sequence sequence = VanishAndReappear(asset, 12, 0, 0);
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const TrackerFactory factory(SmallConfig("rrtrack"), "test");
+  const testing::TestView& first = sequence.views.front();
+  std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+  CHECK(tracker->name() == "rrtrack");
+  for (size_t i = 1; i < sequence.views.size(); ++i) {
+    const TrackResult result = tracker->Track(sequence.views[i].frame);
+    INFO("frame " << i << " signals " << result.signals.dump());
+    REQUIRE(result.cam_from_obj.has_value());
+    CHECK((result.state == TrackState::kTracking || result.state == TrackState::kCorrecting));
+    CHECK((result.cam_from_obj->translation - sequence.views[i].cam_from_obj.translation).norm() < 0.005);
+    CHECK(result.signals.at("P").get<double>() > 0.8);
+    CHECK(result.signals.at("S").get<double>() > 0.8);
+    CHECK(result.module_ms.count("segment") == 1);
+  }
+}
+
+TEST_CASE("rrtrack reports the loss and recovers after the object comes back; poseonly does not",
+          "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const int before = 8, absent = 6, after = 10;
+  const Sequence sequence = VanishAndReappear(asset, before, absent, after);
+  const std::vector<Eigen::Vector3d> points = SampleSurface(asset.mesh, 300, 3).points;
+  const double threshold = 0.1 * asset.info.diameter;
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+
+  auto run = [&](const std::string& type, int& lost_frames, int& recovered_at) {
+    const TrackerFactory factory(SmallConfig(type), "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    lost_frames = 0;
+    recovered_at = -1;
+    const int reappear = before + 1 + absent;
+    for (size_t i = 1; i < sequence.views.size(); ++i) {
+      const TrackResult result = tracker->Track(sequence.views[i].frame);
+      if (!sequence.visible[i]) {
+        lost_frames += result.state == TrackState::kLost || result.state == TrackState::kRecovering;
+        continue;
+      }
+      const bool correct = result.cam_from_obj &&
+                           AddS(points, *result.cam_from_obj, sequence.views[i].cam_from_obj) < threshold;
+      if (static_cast<int>(i) >= reappear && correct && recovered_at < 0) recovered_at = static_cast<int>(i) - reappear;
+    }
+  };
+  int rr_lost = 0, rr_recovered = -1;
+  run("rrtrack", rr_lost, rr_recovered);
+  INFO("rrtrack: lost or recovering in " << rr_lost << " of " << absent << " absent frames, recovered after "
+                                         << rr_recovered << " frames");
+  CHECK(rr_lost == absent);
+  CHECK(rr_recovered >= 0);
+  CHECK(rr_recovered <= 3);
+
+  int po_lost = 0, po_recovered = -1;
+  run("poseonly", po_lost, po_recovered);
+  CHECK(po_lost == 0);
+  CHECK(po_recovered == -1);
+}
+
+TEST_CASE("rrtrack without recovery never leaves local tracking", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const Sequence sequence = VanishAndReappear(asset, 3, 4, 2);
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  nlohmann::json config = SmallConfig("rrtrack");
+  config["use_recovery"] = false;
+  const TrackerFactory factory(config, "test");
+  const testing::TestView& first = sequence.views.front();
+  std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+  for (size_t i = 1; i < sequence.views.size(); ++i) {
+    const TrackResult result = tracker->Track(sequence.views[i].frame);
+    CHECK(result.cam_from_obj.has_value());
+    CHECK((result.state == TrackState::kTracking || result.state == TrackState::kCorrecting));
+  }
+}
+
+TEST_CASE("RRTrackOptions rejects unknown keys and bad values, and round-trips", "[rrtrack]") {
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"use_recover", true}}, "config.json"),
+                    Catch::Contains("use_recover"));
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"retrieval_k", 0}}, "config.json"), Catch::Contains("retrieval_k"));
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"precision_track", {{"k", -1}}}}, "config.json"),
+                    Catch::Contains("precision_track"));
+  const RRTrackOptions options = RRTrackOptions::FromJson({{"use_snap", false}}, "config.json");
+  CHECK_FALSE(options.use_snap);
+  CHECK(RRTrackOptions::FromJson(options.ToJson(), "round trip").ToJson() == options.ToJson());
+  const TrackerFactory factory({{"type", "rrtrack"}}, "config.json");
+  CHECK(factory.resolved_config().at("type") == "rrtrack");
+  CHECK(factory.resolved_config().contains("segmenter"));
+}
+
+}  // namespace
+}  // namespace rrbench

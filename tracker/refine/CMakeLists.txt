@@ -1,0 +1,3 @@
+# Viewpoint model, pose refiner, mask renderer, ranker. Uses tracker/core, dataset/core, dataset/render.
+rrbench_add_room(tracker/refine
+  ROOMS tracker/core dataset/core dataset/render)

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "dataset/core/frame.h"
+#include "tracker/refine/color_histograms.h"
+#include "tracker/refine/mask_renderer.h"
+
+namespace rrbench {
+
+/// Parameters of the Ranker: a logistic score of four cues (classical-substitutes.md §3.4).
+/// The weights are the note's defaults, not yet fitted on generated data.
+struct RankerOptions {
+  double inlier_fraction_of_diameter = 0.1;  ///< |D_obs - D_r| below this * diameter is an inlier
+  double occlusion_delta = 0.015;  ///< observed nearer than rendered by this: occluded (VSD delta)
+  double bias = -4.0;
+  double weight_inliers = 3.0;
+  double weight_free_space = -4.0;
+  double weight_silhouette = 3.0;
+  double weight_color = 1.0;
+  void Check(const std::string& source = "ranker") const;
+  nlohmann::json ToJson() const;
+  static RankerOptions FromJson(const nlohmann::json& json, const std::string& source);
+};
+
+/// The cues and the score of one hypothesis.
+struct RankScore {
+  double depth_inliers = 0.0;  ///< V: share of unoccluded rendered pixels with depth within tau
+  double free_space = 0.0;     ///< F: share where the sensor sees behind the rendered surface
+  double silhouette = 0.0;     ///< I: IoU of the rendered mask and the observed/colour mask
+  double color = 0.0;          ///< L: mean P(fg) inside the silhouette minus outside, in [-1, 1]
+  double score = 0.0;          ///< sigmoid(bias + weights . cues), in (0, 1)
+  int compared_pixels = 0;     ///< rendered pixels with a depth measurement, not occluded
+};
+
+/// Scores a refined hypothesis against a frame (stands in for FoundationPose's ranker).
+class Ranker {
+ public:
+  Ranker(double diameter, const RankerOptions& options = {});
+
+  /// `render` is the hypothesis' silhouette (MaskRenderer); `observed_mask` (optional, CV_8U,
+  /// frame size) is a segmentation to compare with; without it, the colour posterior > 0.5
+  /// within the crop stands in. An empty render scores 0 on every cue.
+  RankScore Score(const Frame& frame, const MaskRender& render, const ColorHistograms& histograms,
+                  const cv::Mat& observed_mask = cv::Mat()) const;
+
+ private:
+  double diameter_;
+  RankerOptions options_;
+};
+
+}  // namespace rrbench

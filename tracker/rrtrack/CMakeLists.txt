@@ -1,0 +1,3 @@
+# RRTrack and its own parts. Uses tracker/core, tracker/refine, dataset/core, dataset/render.
+rrbench_add_room(tracker/rrtrack
+  ROOMS tracker/core tracker/refine dataset/core dataset/render)

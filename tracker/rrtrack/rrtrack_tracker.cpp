@@ -1,0 +1,633 @@
+#include "tracker/rrtrack/rrtrack_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
+#include "tracker/core/mask_statistics.h"
+#include "tracker/core/module_timing.h"
+
+namespace rrbench {
+namespace {
+
+/// Adds the time since `start` to `module_ms[name]`.
+void Charge(std::map<std::string, double>& module_ms, const std::string& name, TimingClock::time_point start) {
+  module_ms[name] += MillisecondsSince(start);
+}
+
+/// P, S and IoU of an observed full-frame mask against a rendered silhouette, on the render's
+/// grid. Observed pixels outside the render's crop count in |M| (they are unexplained).
+MaskAgreement Agreement(const Segmentation& observed, const MaskRender& render) {
+  MaskAgreement agreement;
+  if (observed.empty() || render.empty()) {
+    agreement.observed_area = observed.area;
+    agreement.rendered_area = render.area;
+    return agreement;
+  }
+  const cv::Mat observed_on_grid = SampleOnGrid(observed.mask, render);
+  agreement = CompareMasks(observed_on_grid, render.mask);
+  const cv::Rect crop = render.FullResolutionRoi() & cv::Rect(0, 0, observed.mask.cols, observed.mask.rows);
+  const int outside = observed.area - cv::countNonZero(observed.mask(crop));
+  const double observed_area = agreement.observed_area + outside * render.scale * render.scale;
+  const double intersection = agreement.precision * agreement.observed_area;
+  agreement.precision = observed_area > 0.0 ? intersection / observed_area : 0.0;
+  const double union_area = observed_area + agreement.rendered_area - intersection;
+  agreement.iou = union_area > 0.0 ? intersection / union_area : 0.0;
+  return agreement;
+}
+
+/// The frame-size CV_8U mask of a render (its grid upsampled onto its crop).
+cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size) {
+  cv::Mat full(size, CV_8U, cv::Scalar(0));
+  if (render.empty()) return full;
+  const cv::Rect crop = render.FullResolutionRoi() & cv::Rect(0, 0, size.width, size.height);
+  if (crop.empty()) return full;
+  for (int y = crop.y; y < crop.y + crop.height; ++y) {
+    const int j = static_cast<int>(std::floor((y + 0.5) * render.scale)) - render.roi_scaled.y;
+    if (j < 0 || j >= render.mask.rows) continue;
+    const uchar* row = render.mask.ptr<uchar>(j);
+    uchar* out = full.ptr<uchar>(y);
+    for (int x = crop.x; x < crop.x + crop.width; ++x) {
+      const int i = static_cast<int>(std::floor((x + 0.5) * render.scale)) - render.roi_scaled.x;
+      if (i >= 0 && i < render.mask.cols) out[x] = row[i];
+    }
+  }
+  return full;
+}
+
+void CheckRule(const ThresholdRule& rule, const std::string& source, const char* name) {
+  rule.Check(source + ": " + name);
+}
+
+}  // namespace
+
+/// A refined pose with its rendered silhouette and how well it explains an observation.
+struct RRTrackTracker::Hypothesis {
+  RefineResult refined;
+  MaskRender render;
+  MaskAgreement agreement;
+};
+
+void RRTrackOptions::Check(const std::string& source) const {
+  viewpoint_model.Check(source + ": viewpoint_model");
+  refiner.Check(source + ": refiner");
+  mask_renderer.Check(source + ": mask_renderer");
+  ranker.Check(source + ": ranker");
+  segmenter.Check(source + ": segmenter");
+  template_bank.Check(source + ": template_bank");
+  if (ungated_write_interval < 1) throw InputError(source, "ungated_write_interval", "expected >= 1");
+  if (!(statistics_rate > 0.0 && statistics_rate <= 1.0)) {
+    throw InputError(source, "statistics_rate", "expected a number in (0, 1]");
+  }
+  if (statistics_warmup < 1) throw InputError(source, "statistics_warmup", "expected >= 1");
+  CheckRule(precision_track, source, "precision_track");
+  CheckRule(precision_floor, source, "precision_floor");
+  CheckRule(precision_stagnation, source, "precision_stagnation");
+  CheckRule(precision_long, source, "precision_long");
+  CheckRule(support_long, source, "support_long");
+  CheckRule(precision_short, source, "precision_short");
+  CheckRule(entropy_short, source, "entropy_short");
+  CheckRule(precision_bank, source, "precision_bank");
+  CheckRule(support_bank, source, "support_bank");
+  CheckRule(similarity_offline, source, "similarity_offline");
+  CheckRule(similarity_online, source, "similarity_online");
+  CheckRule(support_accept, source, "support_accept");
+  if (!(snap_min_area_px >= 0.0)) throw InputError(source, "snap_min_area_px", "expected >= 0");
+  if (!(lost_min_area_px >= 0.0)) throw InputError(source, "lost_min_area_px", "expected >= 0");
+  if (stagnation_window < 1) throw InputError(source, "stagnation_window", "expected >= 1");
+  if (!(stagnation_rotation_deg > 0.0)) throw InputError(source, "stagnation_rotation_deg", "expected > 0");
+  if (!(stagnation_translation_diameters > 0.0)) {
+    throw InputError(source, "stagnation_translation_diameters", "expected > 0");
+  }
+  if (!(velocity_gain >= 0.0 && velocity_gain <= 2.0)) {
+    throw InputError(source, "velocity_gain", "expected a number in [0, 2]");
+  }
+  if (!(min_search_margin_px >= 0.0)) throw InputError(source, "min_search_margin_px", "expected >= 0");
+  if (retrieval_k < 1) throw InputError(source, "retrieval_k", "expected >= 1");
+  if (recovery_masks < 1) throw InputError(source, "recovery_masks", "expected >= 1");
+  if (search_candidates < recovery_masks) {
+    throw InputError(source, "search_candidates", "expected >= recovery_masks");
+  }
+  if (fallback_k < 0) throw InputError(source, "fallback_k", "expected >= 0");
+  if (!(refinement_tolerance >= 0.0)) throw InputError(source, "refinement_tolerance", "expected >= 0");
+  if (!(accept_min_depth_inliers >= 0.0 && accept_min_depth_inliers <= 1.0)) {
+    throw InputError(source, "accept_min_depth_inliers", "expected a number in [0, 1]");
+  }
+  if (!(max_recovery_shift_diameters > 0.0)) {
+    throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
+  }
+  if (bank_write_interval < 1) throw InputError(source, "bank_write_interval", "expected >= 1");
+  if (similarity_probe_interval < 1) throw InputError(source, "similarity_probe_interval", "expected >= 1");
+}
+
+nlohmann::json RRTrackOptions::ToJson() const {
+  return {{"viewpoint_model", viewpoint_model.ToJson()},
+          {"refiner", refiner.ToJson()},
+          {"mask_renderer", mask_renderer.ToJson()},
+          {"ranker", ranker.ToJson()},
+          {"segmenter", segmenter.ToJson()},
+          {"template_bank", template_bank.ToJson()},
+          {"use_recovery", use_recovery},
+          {"use_memory_gates", use_memory_gates},
+          {"ungated_write_interval", ungated_write_interval},
+          {"use_adaptive_thresholds", use_adaptive_thresholds},
+          {"use_snap", use_snap},
+          {"statistics_rate", statistics_rate},
+          {"statistics_warmup", statistics_warmup},
+          {"precision_track", precision_track.ToJson()},
+          {"precision_floor", precision_floor.ToJson()},
+          {"precision_stagnation", precision_stagnation.ToJson()},
+          {"precision_long", precision_long.ToJson()},
+          {"support_long", support_long.ToJson()},
+          {"precision_short", precision_short.ToJson()},
+          {"entropy_short", entropy_short.ToJson()},
+          {"precision_bank", precision_bank.ToJson()},
+          {"support_bank", support_bank.ToJson()},
+          {"similarity_offline", similarity_offline.ToJson()},
+          {"similarity_online", similarity_online.ToJson()},
+          {"support_accept", support_accept.ToJson()},
+          {"snap_min_area_px", snap_min_area_px},
+          {"lost_min_area_px", lost_min_area_px},
+          {"stagnation_window", stagnation_window},
+          {"stagnation_rotation_deg", stagnation_rotation_deg},
+          {"stagnation_translation_diameters", stagnation_translation_diameters},
+          {"velocity_gain", velocity_gain},
+          {"min_search_margin_px", min_search_margin_px},
+          {"retrieval_k", retrieval_k},
+          {"recovery_masks", recovery_masks},
+          {"search_candidates", search_candidates},
+          {"fallback_k", fallback_k},
+          {"max_recovery_shift_diameters", max_recovery_shift_diameters},
+          {"local_hypothesis", local_hypothesis},
+          {"refinement_tolerance", refinement_tolerance},
+          {"accept_min_depth_inliers", accept_min_depth_inliers},
+          {"bank_write_interval", bank_write_interval},
+          {"similarity_probe_interval", similarity_probe_interval}};
+}
+
+RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::string& source) {
+  RRTrackOptions options;
+  const JsonReader reader(json, source);
+  reader.ExpectObject();
+  reader.RejectKeysNotIn(options.ToJson());
+  auto part = [&](const char* key) { return json.at(key); };
+  auto where = [&](const char* key) { return source + ": " + key; };
+  if (reader.Has("viewpoint_model")) {
+    options.viewpoint_model = ViewpointModelOptions::FromJson(part("viewpoint_model"), where("viewpoint_model"));
+  }
+  if (reader.Has("refiner")) options.refiner = PoseRefinerOptions::FromJson(part("refiner"), where("refiner"));
+  if (reader.Has("mask_renderer")) {
+    options.mask_renderer = MaskRendererOptions::FromJson(part("mask_renderer"), where("mask_renderer"));
+  }
+  if (reader.Has("ranker")) options.ranker = RankerOptions::FromJson(part("ranker"), where("ranker"));
+  if (reader.Has("segmenter")) {
+    options.segmenter = ColorDepthSegmenterOptions::FromJson(part("segmenter"), where("segmenter"));
+  }
+  if (reader.Has("template_bank")) {
+    options.template_bank = TemplateBankOptions::FromJson(part("template_bank"), where("template_bank"));
+  }
+  auto rule = [&](const char* key, ThresholdRule& value) {
+    if (reader.Has(key)) value = ThresholdRule::FromJson(part(key), where(key), value);
+  };
+  reader.Read("use_recovery", options.use_recovery);
+  reader.Read("use_memory_gates", options.use_memory_gates);
+  reader.Read("ungated_write_interval", options.ungated_write_interval);
+  reader.Read("use_adaptive_thresholds", options.use_adaptive_thresholds);
+  reader.Read("use_snap", options.use_snap);
+  reader.Read("statistics_rate", options.statistics_rate);
+  reader.Read("statistics_warmup", options.statistics_warmup);
+  rule("precision_track", options.precision_track);
+  rule("precision_floor", options.precision_floor);
+  rule("precision_stagnation", options.precision_stagnation);
+  rule("precision_long", options.precision_long);
+  rule("support_long", options.support_long);
+  rule("precision_short", options.precision_short);
+  rule("entropy_short", options.entropy_short);
+  rule("precision_bank", options.precision_bank);
+  rule("support_bank", options.support_bank);
+  rule("similarity_offline", options.similarity_offline);
+  rule("similarity_online", options.similarity_online);
+  rule("support_accept", options.support_accept);
+  reader.Read("snap_min_area_px", options.snap_min_area_px);
+  reader.Read("lost_min_area_px", options.lost_min_area_px);
+  reader.Read("stagnation_window", options.stagnation_window);
+  reader.Read("stagnation_rotation_deg", options.stagnation_rotation_deg);
+  reader.Read("stagnation_translation_diameters", options.stagnation_translation_diameters);
+  reader.Read("velocity_gain", options.velocity_gain);
+  reader.Read("min_search_margin_px", options.min_search_margin_px);
+  reader.Read("retrieval_k", options.retrieval_k);
+  reader.Read("recovery_masks", options.recovery_masks);
+  reader.Read("search_candidates", options.search_candidates);
+  reader.Read("fallback_k", options.fallback_k);
+  reader.Read("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
+  reader.Read("local_hypothesis", options.local_hypothesis);
+  reader.Read("refinement_tolerance", options.refinement_tolerance);
+  reader.Read("accept_min_depth_inliers", options.accept_min_depth_inliers);
+  reader.Read("bank_write_interval", options.bank_write_interval);
+  reader.Read("similarity_probe_interval", options.similarity_probe_interval);
+  options.Check(source);
+  return options;
+}
+
+RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& init,
+                               const RRTrackOptions& options,
+                               std::shared_ptr<const ViewpointModel> viewpoint_model,
+                               std::shared_ptr<const TemplateBank> offline_bank)
+    : options_(options),
+      diameter_(object.info.diameter > 0.0 ? object.info.diameter : ComputeModelInfo(object.mesh).diameter),
+      bounding_radius_(viewpoint_model->bounding_radius()),
+      center_in_obj_(viewpoint_model->center_in_obj()),
+      refiner_(viewpoint_model, diameter_, options.refiner),
+      mask_renderer_(object.mesh, options.mask_renderer),
+      ranker_(diameter_, options.ranker),
+      offline_bank_(std::move(offline_bank)),
+      online_bank_(options.template_bank),
+      precision_(options.statistics_rate, options.statistics_warmup),
+      support_(options.statistics_rate, options.statistics_warmup),
+      entropy_(options.statistics_rate, options.statistics_warmup),
+      offline_similarity_(options.statistics_rate, options.statistics_warmup),
+      online_similarity_(options.statistics_rate, options.statistics_warmup) {
+  options_.Check();
+  refiner_.InitializeAppearance(init.frame, init.visible_mask);
+  const Eigen::Vector3d view_in_obj = ViewDirectionInObj(init.cam_from_obj, center_in_obj_);
+  segmenter_ = std::make_unique<ColorDepthSegmenter>(init.frame, init.visible_mask, view_in_obj,
+                                                     diameter_, options.segmenter);
+  if (!offline_bank_ && options_.use_recovery) {
+    offline_bank_ = std::make_shared<const TemplateBank>(
+        TemplateBank::BuildOffline(object.mesh, init.frame.intrinsics, options.template_bank));
+  }
+  if (options_.use_recovery && cv::countNonZero(init.visible_mask) > 0) {
+    const Descriptor descriptor = ComputeDescriptor(init.visible_mask, init.frame.depth, init.frame.intrinsics, options.template_bank);
+    const Eigen::Matrix3d compensation =
+        ViewpointCompensation(init.frame.intrinsics, MaskBoxCentre(init.visible_mask));
+    if (descriptor.size() > 0) online_bank_.AddAnchor(descriptor, compensation.transpose() * init.cam_from_obj.rotation);
+  }
+  history_.push_back(init.cam_from_obj);
+  reference_area_px_ = std::max(1, cv::countNonZero(init.visible_mask));
+  reference_depth_ = init.cam_from_obj.translation.z();
+}
+
+double RRTrackTracker::Threshold(const EmaMad& statistic, const ThresholdRule& rule, bool upper) const {
+  return upper ? statistic.Upper(rule, options_.use_adaptive_thresholds)
+               : statistic.Lower(rule, options_.use_adaptive_thresholds);
+}
+
+Rigid3d RRTrackTracker::Predict() const {
+  const Rigid3d& last = history_.back();
+  if (history_.size() < 2 || options_.velocity_gain == 0.0) return last;
+  const Rigid3d& before = history_[history_.size() - 2];
+  // Constant velocity, rotation about the object's own origin.
+  const Eigen::Matrix3d turn = last.rotation * before.rotation.transpose();
+  const Eigen::AngleAxisd angle_axis(turn);
+  const Eigen::Matrix3d scaled =
+      Eigen::AngleAxisd(options_.velocity_gain * angle_axis.angle(), angle_axis.axis()).toRotationMatrix();
+  return Rigid3d(NearestRotation(scaled * last.rotation),
+                 last.translation + options_.velocity_gain * (last.translation - before.translation));
+}
+
+RRTrackTracker::Hypothesis RRTrackTracker::Evaluate(const Frame& frame, const Rigid3d& initial,
+                                                    const Segmentation& observed,
+                                                    std::map<std::string, double>& module_ms) {
+  Hypothesis hypothesis;
+  TimingClock::time_point start = TimingClock::now();
+  hypothesis.refined = refiner_.Refine(frame, initial);
+  Charge(module_ms, "refine", start);
+  start = TimingClock::now();
+  hypothesis.render = mask_renderer_.Render(hypothesis.refined.cam_from_obj, frame.intrinsics);
+  Charge(module_ms, "mask_render", start);
+  hypothesis.agreement = Agreement(observed, hypothesis.render);
+  return hypothesis;
+}
+
+std::optional<Rigid3d> RRTrackTracker::SnapProposal(const Frame& frame, const Segmentation& observed,
+                                                    const Rigid3d& previous) const {
+  const double surface_depth = MedianDepthInMask(frame.depth, observed.mask);
+  // The mask centre and the median depth are those of the visible surface; the object's
+  // origin sits behind it. Carry the offsets the previous pose shows between its projected
+  // origin and its silhouette's box centre, and between its origin's depth and its surface's.
+  // Without depth in the mask (out of the sensor's range), the depth follows the mask's scale.
+  const MaskRender render = mask_renderer_.Render(previous, frame.intrinsics);
+  Eigen::Vector2d centre = MaskBoxCentre(observed.mask);
+  double depth = surface_depth + 0.5 * bounding_radius_;
+  if (surface_depth <= 0.0) {
+    if (render.empty() || observed.empty()) return std::nullopt;
+    const double rendered_area = render.area / (render.scale * render.scale);
+    depth = previous.translation.z() * std::sqrt(rendered_area / observed.area);
+  } else if (!render.empty()) {
+    const cv::Mat silhouette = FullResolutionMask(render, observed.mask.size());
+    const Eigen::Vector3d origin_in_cam = previous.translation;
+    if (origin_in_cam.z() > 0.0 && cv::countNonZero(silhouette) > 0) {
+      centre += frame.intrinsics.Project(origin_in_cam) - MaskBoxCentre(silhouette);
+      cv::Mat rendered_depth(observed.mask.size(), CV_32F, cv::Scalar(0));
+      const cv::Rect crop = render.FullResolutionRoi() & cv::Rect(0, 0, rendered_depth.cols, rendered_depth.rows);
+      cv::Mat grid_depth;
+      cv::resize(render.depth, grid_depth, crop.size(), 0, 0, cv::INTER_NEAREST);
+      grid_depth.copyTo(rendered_depth(crop));
+      const double rendered_surface = MedianDepthInMask(rendered_depth, silhouette);
+      if (rendered_surface > 0.0) depth = surface_depth + (origin_in_cam.z() - rendered_surface);
+    }
+  }
+  const Eigen::Vector3d ray = frame.intrinsics.BackProject(centre, 1.0);
+  return Rigid3d(previous.rotation, depth * ray);
+}
+
+void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& observed,
+                                   const Hypothesis& verified, TrackResult& result) {
+  const double p = verified.agreement.precision, s = verified.agreement.support, h = observed.entropy;
+  const Rigid3d& pose = verified.refined.cam_from_obj;
+  bool write_long, write_short, write_bank;
+  if (options_.use_memory_gates) {
+    write_long = p > Threshold(precision_, options_.precision_long) &&
+                 s > Threshold(support_, options_.support_long);
+    write_short = p > Threshold(precision_, options_.precision_short) &&
+                  h < Threshold(entropy_, options_.entropy_short, true);
+    write_bank = p > Threshold(precision_, options_.precision_bank) &&
+                 s > Threshold(support_, options_.support_bank);
+  } else {
+    write_long = write_short = write_bank = frame_index_ % options_.ungated_write_interval == 0;
+  }
+  TimingClock::time_point start = TimingClock::now();
+  if (write_short) segmenter_->WriteShortTerm(frame, observed);
+  if (write_long) {
+    segmenter_->WriteLongTerm(frame, FullResolutionMask(verified.render, observed.mask.size()),
+                              ViewDirectionInObj(pose, center_in_obj_));
+  }
+  Charge(result.module_ms, "memory", start);
+
+  if (!options_.use_recovery) return;
+  const bool probe = frame_index_ - last_probe_frame_ >= options_.similarity_probe_interval && write_bank;
+  const bool anchor = frame_index_ - last_anchor_frame_ >= options_.bank_write_interval && write_bank;
+  if (!probe && !anchor) return;
+  start = TimingClock::now();
+  const Descriptor descriptor = ComputeDescriptor(observed.mask, frame.depth, frame.intrinsics, options_.template_bank);
+  if (descriptor.size() > 0) {
+    if (probe) {
+      // The retrieval similarity a correct, well-seen view reaches: each bank's own statistic.
+      const std::vector<TemplateMatch> offline = offline_bank_->TopK(descriptor, 1);
+      if (!offline.empty()) offline_similarity_.Update(offline.front().similarity);
+      const std::vector<TemplateMatch> online = online_bank_.TopK(descriptor, 1);
+      if (!online.empty()) online_similarity_.Update(online.front().similarity);
+      last_probe_frame_ = frame_index_;
+    }
+    if (anchor) {
+      const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, MaskBoxCentre(observed.mask));
+      online_bank_.AddAnchor(descriptor, compensation.transpose() * pose.rotation);
+      last_anchor_frame_ = frame_index_;
+    }
+  }
+  Charge(result.module_ms, "bank", start);
+  result.signals["anchor_written"] = anchor;
+}
+
+TrackResult RRTrackTracker::Track(const Frame& frame) {
+  ++frame_index_;
+  if (lost_ && options_.use_recovery) return Recover(frame);
+  return TrackLocally(frame);
+}
+
+TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
+  TrackResult result;
+  const Rigid3d previous = history_.back();
+  const Rigid3d predicted = Predict();
+
+  // 2D: propagate the mask around the predicted silhouette.
+  TimingClock::time_point start = TimingClock::now();
+  const MaskRender predicted_render = mask_renderer_.Render(predicted, frame.intrinsics);
+  Charge(result.module_ms, "mask_render", start);
+  const double motion_px =
+      previous.translation.z() > 0.0 && predicted.translation.z() > 0.0
+          ? (frame.intrinsics.Project(predicted.translation) - frame.intrinsics.Project(previous.translation)).norm()
+          : 0.0;
+  start = TimingClock::now();
+  const Segmentation observed = segmenter_->Propagate(
+      frame, predicted_render, ViewDirectionInObj(predicted, center_in_obj_),
+      std::max(options_.min_search_margin_px, 1.5 * motion_px));
+  Charge(result.module_ms, "segment", start);
+
+  // 6D: refine from the prediction and verify against the mask.
+  Hypothesis best = Evaluate(frame, predicted, observed, result.module_ms);
+  // The 2D stream checks the 6D one: when the refinement explains the mask worse than the
+  // unrefined prediction did, keep the prediction (no refinement beats a diverged one).
+  const MaskAgreement predicted_agreement = Agreement(observed, predicted_render);
+  bool refinement_rejected = false;
+  if (predicted_agreement.precision > best.agreement.precision + options_.refinement_tolerance) {
+    best.refined.cam_from_obj = predicted;
+    best.refined.converged = false;
+    best.render = predicted_render;
+    best.agreement = predicted_agreement;
+    refinement_rejected = true;
+  }
+  result.state = TrackState::kTracking;
+  const double tau_track = Threshold(precision_, options_.precision_track);
+  bool snapped = false;
+  if (options_.use_snap && best.agreement.precision < tau_track && observed.area >= options_.snap_min_area_px) {
+    start = TimingClock::now();
+    const std::optional<Rigid3d> proposal = SnapProposal(frame, observed, previous);
+    Charge(result.module_ms, "snap", start);
+    if (proposal) {
+      Hypothesis snap = Evaluate(frame, *proposal, observed, result.module_ms);
+      if (snap.agreement.precision > best.agreement.precision) {
+        best = std::move(snap);
+        snapped = true;
+        result.state = TrackState::kCorrecting;
+      }
+    }
+  }
+  const Rigid3d& pose = best.refined.cam_from_obj;
+  const double p = best.agreement.precision, s = best.agreement.support;
+
+  // Loss and stagnation (Eq. 8-9).
+  const bool lost = p < Threshold(precision_, options_.precision_floor) ||
+                    observed.area < options_.lost_min_area_px;
+  bool stagnant = false;
+  if (static_cast<int>(history_.size()) > options_.stagnation_window) {
+    const Rigid3d& old = history_[history_.size() - 1 - options_.stagnation_window];
+    const double rotation = RotationAngle(pose.rotation, old.rotation) / (options_.stagnation_rotation_deg * M_PI / 180.0);
+    const double translation = (pose.translation - old.translation).norm() /
+                               (options_.stagnation_translation_diameters * diameter_);
+    stagnant = std::max(rotation, translation) < 1.0 && p < Threshold(precision_, options_.precision_stagnation);
+  }
+
+  result.cam_from_obj = pose;
+  if (lost || stagnant) {
+    if (options_.use_recovery) {
+      lost_ = true;
+      result.state = TrackState::kLost;
+    }
+  } else {
+    // A stable frame (no snap, no loss, P at least tau_track) feeds the statistics and,
+    // through the gates, the memories.
+    if (!snapped && p >= tau_track) {
+      precision_.Update(p);
+      support_.Update(s);
+      entropy_.Update(observed.entropy);
+      if (!best.render.empty()) {
+        reference_area_px_ = best.render.area / (best.render.scale * best.render.scale);
+        reference_depth_ = pose.translation.z();
+      }
+    }
+    WriteMemories(frame, observed, best, result);
+    if (best.refined.converged) {
+      start = TimingClock::now();
+      refiner_.UpdateAppearance(frame, pose);
+      Charge(result.module_ms, "appearance", start);
+    }
+  }
+  start = TimingClock::now();
+  const RankScore rank = ranker_.Score(frame, best.render, refiner_.histograms(), observed.mask);
+  Charge(result.module_ms, "rank", start);
+  result.score = rank.score;
+
+  history_.push_back(pose);
+  while (static_cast<int>(history_.size()) > options_.stagnation_window + 1) history_.pop_front();
+  result.signals.update({{"P", p},
+                         {"S", s},
+                         {"H", observed.entropy},
+                         {"mask_area", observed.area},
+                         {"tau_track", tau_track},
+                         {"snapped", snapped},
+                         {"lost", lost},
+                         {"stagnant", stagnant},
+                         {"converged", best.refined.converged},
+                         {"refinement_rejected", refinement_rejected},
+                         {"rendered_area", best.render.area}});
+  return result;
+}
+
+TrackResult RRTrackTracker::Recover(const Frame& frame) {
+  TrackResult result;
+  const double tau_track = Threshold(precision_, options_.precision_track);
+  const double rho_accept = Threshold(support_, options_.support_accept);
+
+  // Every hypothesis is refined, rendered, compared with the mask it came from and ranked.
+  std::vector<std::pair<Hypothesis, RankScore>> hypotheses;
+  auto consider = [&](const Rigid3d& initial, const Segmentation& mask, bool from_retrieval) {
+    Hypothesis hypothesis = Evaluate(frame, initial, mask, result.module_ms);
+    // A retrieval hypothesis whose refinement ran far from where the observation put the
+    // object has diverged; it must not win by a lucky overlap.
+    const double moved = (hypothesis.refined.cam_from_obj.translation - initial.translation).norm();
+    if (from_retrieval && moved > options_.max_recovery_shift_diameters * diameter_) return;
+    const TimingClock::time_point start = TimingClock::now();
+    const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
+    Charge(result.module_ms, "rank", start);
+    hypotheses.emplace_back(std::move(hypothesis), rank);
+  };
+
+  // The local hypothesis: the mask propagated around the last pose before the loss, and that
+  // pose refined against it. A loss declared under a passing occlusion is taken back as soon
+  // as the pose explains the mask again (the classical note's occlusion coasting).
+  if (options_.local_hypothesis) {
+    const Rigid3d last = history_.back();
+    TimingClock::time_point start = TimingClock::now();
+    const MaskRender render = mask_renderer_.Render(last, frame.intrinsics);
+    Charge(result.module_ms, "mask_render", start);
+    if (!render.empty()) {
+      start = TimingClock::now();
+      const Segmentation local = segmenter_->Propagate(
+          frame, render, ViewDirectionInObj(last, center_in_obj_), 2.0 * options_.min_search_margin_px);
+      Charge(result.module_ms, "segment", start);
+      if (local.area >= options_.lost_min_area_px) consider(last, local, false);
+    }
+  }
+
+  // Dual-bank retrieval on the segmenter's whole-frame candidates. The segmenter orders its
+  // blobs by colour likelihood, which often ranks the target low; the descriptor's best
+  // similarity in either bank (a blob shaped like a view of the object) orders them instead,
+  // and the best recovery_masks of them get hypotheses.
+  TimingClock::time_point start = TimingClock::now();
+  const std::vector<Segmentation> masks = segmenter_->Search(frame, options_.search_candidates);
+  Charge(result.module_ms, "search", start);
+  struct Candidate {
+    const Segmentation* mask;
+    Descriptor descriptor;
+    double similarity;
+  };
+  std::vector<Candidate> ranked;
+  start = TimingClock::now();
+  for (const Segmentation& mask : masks) {
+    Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
+    if (descriptor.size() == 0) continue;
+    double similarity = -1.0;
+    for (const TemplateMatch& match : offline_bank_->TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
+    for (const TemplateMatch& match : online_bank_.TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
+    ranked.push_back({&mask, std::move(descriptor), similarity});
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.similarity > b.similarity; });
+  if (static_cast<int>(ranked.size()) > options_.recovery_masks) ranked.resize(options_.recovery_masks);
+  Charge(result.module_ms, "descriptor", start);
+  for (const Candidate& candidate : ranked) {
+    const Segmentation& mask = *candidate.mask;
+    const Descriptor& descriptor = candidate.descriptor;
+    const double surface_depth = MedianDepthInMask(frame.depth, mask.mask);
+    // The centre's depth: behind the median surface depth, or from the mask's scale against
+    // the last well-tracked view when the mask has no depth (beyond the sensor's range).
+    const double depth = surface_depth > 0.0
+                             ? surface_depth + 0.5 * bounding_radius_
+                             : reference_depth_ * std::sqrt(reference_area_px_ / std::max(1, mask.area));
+    if (!(depth > 0.0)) continue;
+    // Each bank's top K, each held to its own threshold; the wider offline sweep when none
+    // passes (our stand-in for the paper's spherical fallback).
+    start = TimingClock::now();
+    std::vector<TemplateMatch> candidates;
+    const double offline_floor = Threshold(offline_similarity_, options_.similarity_offline);
+    const double online_floor = Threshold(online_similarity_, options_.similarity_online);
+    for (const TemplateMatch& match : offline_bank_->TopK(descriptor, options_.retrieval_k)) {
+      if (match.similarity >= offline_floor) candidates.push_back(match);
+    }
+    for (const TemplateMatch& match : online_bank_.TopK(descriptor, options_.retrieval_k)) {
+      if (match.similarity >= online_floor) candidates.push_back(match);
+    }
+    if (candidates.empty()) candidates = offline_bank_->TopK(descriptor, options_.fallback_k);
+    Charge(result.module_ms, "retrieval", start);
+
+    const Eigen::Vector2d centre = MaskBoxCentre(mask.mask);
+    const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, centre);
+    const Eigen::Vector3d centre_in_cam = depth * frame.intrinsics.BackProject(centre, 1.0);
+    for (const TemplateMatch& match : candidates) {
+      // The template rotation is that of an object whose centre is on the optical axis; turn
+      // it onto the ray through the mask centre, and put the object's centre on that ray.
+      const Eigen::Matrix3d rotation = compensation * match.rotation;
+      consider(Rigid3d(rotation, centre_in_cam - rotation * center_in_obj_), mask, true);
+    }
+  }
+
+  // Acceptance (Eq. 12): the best-ranked hypothesis that explains its mask (P* > tau_track)
+  // and, our additions, covers enough of it (S* > rho_accept: a pose whose render swallows the
+  // mask has P* = 1) and agrees with the depth it covers (a pose fitted to a blob of the wall
+  // explains the blob's outline, not its depth).
+  const std::pair<Hypothesis, RankScore>* accepted = nullptr;
+  const std::pair<Hypothesis, RankScore>* top = nullptr;
+  for (const auto& candidate : hypotheses) {
+    if (!top || candidate.second.score > top->second.score) top = &candidate;
+    const MaskAgreement& agreement = candidate.first.agreement;
+    const RankScore& rank = candidate.second;
+    const bool depth_agrees = rank.compared_pixels == 0 || rank.depth_inliers >= options_.accept_min_depth_inliers;
+    if (agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
+        (!accepted || rank.score > accepted->second.score)) {
+      accepted = &candidate;
+    }
+  }
+  result.state = hypotheses.empty() ? TrackState::kLost : TrackState::kRecovering;
+  result.signals = {{"candidate_masks", masks.size()}, {"hypotheses", hypotheses.size()},
+                    {"tau_track", tau_track}, {"rho_accept", rho_accept}, {"accepted", accepted != nullptr}};
+  const auto* reported = accepted ? accepted : top;
+  if (reported) {
+    result.signals["P_star"] = reported->first.agreement.precision;
+    result.signals["S_star"] = reported->first.agreement.support;
+    result.score = reported->second.score;
+    result.signals["depth_inliers_star"] = reported->second.depth_inliers;
+  }
+  if (accepted) {
+    lost_ = false;
+    history_.clear();
+    history_.push_back(accepted->first.refined.cam_from_obj);
+    result.cam_from_obj = accepted->first.refined.cam_from_obj;
+  }
+  return result;
+}
+
+}  // namespace rrbench

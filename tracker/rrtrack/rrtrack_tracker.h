@@ -1,0 +1,146 @@
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tracker/rrtrack/adaptive_threshold.h"
+#include "tracker/rrtrack/color_depth_segmenter.h"
+#include "tracker/refine/mask_renderer.h"
+#include "tracker/refine/pose_refiner.h"
+#include "tracker/refine/ranker.h"
+#include "tracker/rrtrack/segmenter.h"
+#include "tracker/rrtrack/template_bank.h"
+#include "tracker/core/tracker.h"
+#include "tracker/refine/viewpoint_model.h"
+
+namespace rrbench {
+
+/// Options of RRTrack (the paper's Sec. III). Thresholds written tau (precision, entropy,
+/// similarity) and rho (support) in the paper are ThresholdRules: adaptive EMA-MAD bounds of
+/// the signal they gate, with a default for the warm-up and for the ablation without
+/// adaptation. Areas are full-resolution pixels.
+struct RRTrackOptions {
+  ViewpointModelOptions viewpoint_model;
+  PoseRefinerOptions refiner;
+  MaskRendererOptions mask_renderer;
+  RankerOptions ranker;
+  ColorDepthSegmenterOptions segmenter;
+  TemplateBankOptions template_bank;
+
+  // Ablation switches (the paper's Table IV rows).
+  bool use_recovery = true;             ///< false: loss is reported, refinement goes on
+  bool use_memory_gates = true;         ///< false: ungated writes every ungated_write_interval frames
+  int ungated_write_interval = 5;       ///< the paper's CUTIE default in that ablation
+  bool use_adaptive_thresholds = true;  ///< false: every rule's default_value
+  bool use_snap = true;                 ///< snap correction (Eq. 2-4)
+
+  // EMA-MAD statistics, fed with stable tracking frames only.
+  double statistics_rate = 0.05;
+  int statistics_warmup = 10;
+
+  ThresholdRule precision_track{3.0, 0.70, 0.45, 0.90};   ///< tau_P^track: snap, acceptance
+  ThresholdRule precision_floor{6.0, 0.40, 0.20, 0.70};   ///< tau_P^floor: loss
+  ThresholdRule precision_stagnation{4.0, 0.50, 0.30, 0.60};  ///< tau_P^stag
+  ThresholdRule precision_long{1.0, 0.85, 0.60, 0.97};    ///< tau_P^long
+  ThresholdRule support_long{1.0, 0.80, 0.50, 0.97};      ///< rho_long
+  ThresholdRule precision_short{2.0, 0.75, 0.50, 0.95};   ///< tau_P^short
+  ThresholdRule entropy_short{3.0, 0.60, 0.20, 0.90};     ///< tau_H (an upper bound)
+  ThresholdRule precision_bank{1.0, 0.85, 0.60, 0.97};    ///< tau_P^bank
+  ThresholdRule support_bank{1.0, 0.80, 0.50, 0.97};      ///< rho_bank
+  ThresholdRule similarity_offline{3.0, 0.60, 0.30, 0.95};  ///< per-bank retrieval validation
+  ThresholdRule similarity_online{3.0, 0.70, 0.30, 0.98};
+  /// Recovery acceptance also needs S* above this (not in the paper: see docs/tracker.md).
+  ThresholdRule support_accept{3.0, 0.40, 0.20, 0.80};
+
+  double snap_min_area_px = 150.0;  ///< a_snap
+  double lost_min_area_px = 40.0;   ///< a_lost
+  int stagnation_window = 5;        ///< W_stag, frames
+  double stagnation_rotation_deg = 2.0;        ///< theta_th
+  double stagnation_translation_diameters = 0.03;  ///< d_th, in object diameters
+  /// Constant-velocity prediction of the next pose from the last two (1 = full velocity, 0 =
+  /// the previous pose, as the paper's refiner starts from).
+  double velocity_gain = 1.0;
+  double min_search_margin_px = 12.0;  ///< segmenter search window beyond the predicted crop
+
+  int retrieval_k = 5;              ///< K_ret per bank
+  int recovery_masks = 2;           ///< candidate masks that get pose hypotheses
+  int search_candidates = 8;        ///< blobs taken from the segmenter's whole-frame search
+  int fallback_k = 12;              ///< offline templates tried when no candidate passes its bank
+  /// A recovery hypothesis whose refinement moved farther than this from its initial
+  /// translation (in object diameters) is discarded as diverged.
+  double max_recovery_shift_diameters = 1.0;
+  /// Recovery first re-tries the last pose before the loss against a mask propagated around
+  /// it (not in the paper: docs/tracker.md).
+  bool local_hypothesis = true;
+  /// A refined pose whose P is lower than the prediction's by more than this is replaced by
+  /// the prediction (not in the paper: docs/tracker.md).
+  double refinement_tolerance = 0.05;
+  /// A recovery needs at least this share of the hypothesis' rendered pixels with depth to
+  /// agree with the observed depth (the ranker's depth-inlier cue; not in the paper).
+  double accept_min_depth_inliers = 0.5;
+  int bank_write_interval = 10;     ///< frames between online anchors
+  int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
+
+  void Check(const std::string& source = "rrtrack") const;
+  nlohmann::json ToJson() const;
+  static RRTrackOptions FromJson(const nlohmann::json& json, const std::string& source);
+};
+
+/// RRTrack, robust and recoverable 6D tracking (the paper's Fig. 2): a closed 2D-6D loop in
+/// which the segmenter's mask M_t and the refined pose's rendered mask R_t verify each other
+/// (P_t, S_t, H_t), snap correction re-centres a drifting pose on the mask, quality gates decide
+/// what reaches the segmenter's memories and the online bank, EMA-MAD statistics of stable
+/// frames set every threshold, and on loss or stagnation a dual-bank retrieval proposes poses
+/// that are refined, ranked and accepted only when their rendered mask explains the observation.
+class RRTrackTracker : public Tracker {
+ public:
+  /// `viewpoint_model` must have been built for `object.mesh`; `offline_bank` (optional) is the
+  /// object's offline template bank, shared between episodes (built here when null).
+  RRTrackTracker(const ObjectModel& object, const TrackerInit& init, const RRTrackOptions& options,
+                 std::shared_ptr<const ViewpointModel> viewpoint_model,
+                 std::shared_ptr<const TemplateBank> offline_bank = nullptr);
+
+  std::string name() const override { return "rrtrack"; }
+  TrackResult Track(const Frame& frame) override;
+
+ private:
+  struct Hypothesis;
+  TrackResult TrackLocally(const Frame& frame);
+  TrackResult Recover(const Frame& frame);
+  Rigid3d Predict() const;
+  /// Refines from `initial`, renders the result and compares it with `observed`.
+  Hypothesis Evaluate(const Frame& frame, const Rigid3d& initial, const Segmentation& observed,
+                      std::map<std::string, double>& module_ms);
+  /// The translation-only proposal of Eq. (3)-(4) from the mask and the depth inside it.
+  std::optional<Rigid3d> SnapProposal(const Frame& frame, const Segmentation& observed,
+                                      const Rigid3d& previous) const;
+  void WriteMemories(const Frame& frame, const Segmentation& observed, const Hypothesis& verified,
+                     TrackResult& result);
+  double Threshold(const EmaMad& statistic, const ThresholdRule& rule, bool upper = false) const;
+
+  RRTrackOptions options_;
+  double diameter_;
+  double bounding_radius_;
+  Eigen::Vector3d center_in_obj_;
+  PoseRefiner refiner_;
+  MaskRenderer mask_renderer_;
+  Ranker ranker_;
+  std::unique_ptr<Segmenter> segmenter_;
+  std::shared_ptr<const TemplateBank> offline_bank_;
+  TemplateBank online_bank_;
+
+  EmaMad precision_, support_, entropy_, offline_similarity_, online_similarity_;
+  bool lost_ = false;
+  int frame_index_ = 0;
+  int last_anchor_frame_ = -1000000;
+  int last_probe_frame_ = -1000000;
+  std::deque<Rigid3d> history_;  ///< recent output poses, newest last (velocity, stagnation)
+  /// The rendered area (full-resolution px) and origin depth of the last well-tracked view:
+  /// the scale reference for a depth guess where the sensor gives none.
+  double reference_area_px_ = 1.0;
+  double reference_depth_ = 0.0;
+};
+
+}  // namespace rrbench
