@@ -25,3 +25,18 @@ rrbench_add_test_folder(dataset rrbench::dataset opencv_imgcodecs)
 rrbench_add_test_folder(tracker rrbench::tracker rrbench::dataset)
 rrbench_add_test_folder(metrics rrbench::metrics rrbench::dataset)
 rrbench_add_test_folder(tools rrbench::dataset opencv_imgcodecs)
+
+# The rooms' include boundaries (cmake/check_includes.cmake) against the table of the
+# rrbench_declare_room calls, written here after every room is declared.
+get_property(rooms GLOBAL PROPERTY RRBENCH_ROOMS)
+set(room_table "set(RRBENCH_ROOMS \"${rooms}\")\n")
+foreach(room IN LISTS rooms)
+  string(REPLACE "/" "_" name "${room}")
+  get_property(uses GLOBAL PROPERTY RRBENCH_ROOM_USES_${name})
+  string(APPEND room_table "set(RRBENCH_ROOM_USES_${name} \"${uses}\")\n")
+endforeach()
+file(WRITE ${PROJECT_BINARY_DIR}/rrbench_rooms_table.cmake "${room_table}")
+add_test(NAME architecture/include_boundaries
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DTABLE=${PROJECT_BINARY_DIR}/rrbench_rooms_table.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)

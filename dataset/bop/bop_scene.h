@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dataset/core/frame.h"
+#include "dataset/core/gt_info.h"
 #include "dataset/core/intrinsics.h"
 #include "dataset/core/rigid3.h"
 
@@ -30,18 +31,7 @@ struct GtPose {
   nlohmann::json extra = nlohmann::json::object();
 };
 
-/// One entry of scene_gt_info.json, as bop_toolkit's calc_gt_info defines it. Boxes are
-/// [x, y, width, height] in pixels; (-1, -1, -1, -1) when empty.
-struct GtInfo {
-  std::array<int, 4> bbox_obj = {-1, -1, -1, -1};
-  std::array<int, 4> bbox_visib = {-1, -1, -1, -1};
-  int px_count_all = 0;    ///< pixels of the object alone, on bop_toolkit's canvas three times the
-                           ///< image (so a silhouette cut by the image border counts whole)
-  int px_count_valid = 0;  ///< of the object-alone pixels inside the image, those with measured depth
-  int px_count_visib = 0;  ///< pixels where the object is visible
-  double visib_fract = 0.0;
-  nlohmann::json extra = nlohmann::json::object();
-};
+// GtInfo, one entry of scene_gt_info.json, is in dataset/core/gt_info.h (the renderer makes it).
 
 /// The JSON files of a BOP scene folder (images are read on demand).
 ///

@@ -1,4 +1,4 @@
-# The Embree ray tracer and the sensor models. Uses core (and bop for GtInfo, until it moves to core).
+# The Embree ray tracer and the sensor models. Uses core.
 rrbench_add_room(dataset/render
-  ROOMS dataset/core dataset/bop
+  ROOMS dataset/core
   PRIVATE opencv_imgcodecs embree TBB::tbb Threads::Threads)

@@ -6,9 +6,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "dataset/bop/bop_scene.h"
-#include "dataset/render/embree_scene.h"
+#include "dataset/core/gt_info.h"
 #include "dataset/core/intrinsics.h"
+#include "dataset/render/embree_scene.h"
 
 namespace rrbench {
 
