@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "dataset/core/input_error.h"
+#include "dataset/core/statistics.h"
 
 namespace rrbench::metrics {
 
@@ -48,13 +49,6 @@ EventOutcome EvaluateEvent(const GtEvent& event, const std::vector<const FrameEr
   outcome.post_add = add_sum / outcome.post_frames;
   outcome.post_adds = adds_sum / outcome.post_frames;
   return outcome;
-}
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 EventScores SummarizeEvents(const std::vector<EventOutcome>& outcomes) {

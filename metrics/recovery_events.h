@@ -52,7 +52,4 @@ struct EventScores {
 };
 EventScores SummarizeEvents(const std::vector<EventOutcome>& outcomes);
 
-/// The median of `values` (mean of the two middle ones for an even count); NaN when empty.
-double Median(std::vector<double> values);
-
 }  // namespace rrbench::metrics

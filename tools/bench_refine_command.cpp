@@ -15,6 +15,7 @@
 #include "dataset/core/mesh_io.h"
 #include "dataset/core/model_info.h"
 #include "dataset/core/primitive_meshes.h"
+#include "dataset/core/statistics.h"
 #include "dataset/core/random.h"
 #include "dataset/render/renderer.h"
 #include "dataset/render/sensor_model.h"
@@ -28,12 +29,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+/// Empty lists report 0 ("not measured").
+double Median(const std::vector<double>& values) { return rrbench::Median(values, 0.0); }
 
 double Milliseconds(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();

@@ -11,18 +11,15 @@
 #include <vector>
 
 #include "dataset/bop/results_io.h"
+#include "dataset/core/statistics.h"
 #include "tools/command.h"
 #include "tools/track_runner.h"
 
 namespace rrbench::tools {
 namespace {
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+/// Empty lists report 0 ("not measured").
+double Median(const std::vector<double>& values) { return rrbench::Median(values, 0.0); }
 
 double Mean(const std::vector<double>& values) {
   double sum = 0.0;

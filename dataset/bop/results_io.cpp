@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 
 #include "dataset/core/atomic_file.h"
@@ -60,6 +61,22 @@ Eigen::Matrix3d RotationFrom(const std::vector<double>& values, const std::strin
   return rotation;
 }
 
+/// Calls `body(line, where)` for every non-empty line of `text`, without its line break (LF or
+/// CRLF); `where` is "line N", N counted from 1 over all lines, for error messages.
+void ForEachNumberedLine(const std::string& text,
+                         const std::function<void(const std::string& line, int line_number,
+                                                  const std::string& where)>& body) {
+  std::istringstream stream(text);
+  std::string line;
+  int line_number = 0;
+  while (std::getline(stream, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    body(line, line_number, "line " + std::to_string(line_number));
+  }
+}
+
 std::string FormatNumber(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.17g", value);
@@ -72,15 +89,8 @@ std::vector<FrameResult> ReadBopResultsCsv(const fs::path& path) {
   const std::string text = ReadFileToString(path);
   const std::string file = path.string();
   std::vector<FrameResult> results;
-  std::istringstream stream(text);
-  std::string line;
-  int line_number = 0;
-  while (std::getline(stream, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (line_number == 1 && line.rfind("scene_id", 0) == 0) continue;
-    const std::string where = "line " + std::to_string(line_number);
+  ForEachNumberedLine(text, [&](const std::string& line, int line_number, const std::string& where) {
+    if (line_number == 1 && line.rfind("scene_id", 0) == 0) return;
     const std::vector<std::string> columns = Split(line, ',');
     if (columns.size() != 7) {
       throw InputError(file, where, "expected 7 columns scene_id,im_id,obj_id,score,R,t,time (got " +
@@ -96,7 +106,7 @@ std::vector<FrameResult> ReadBopResultsCsv(const fs::path& path) {
     result.cam_from_obj = Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]) / 1000.0);
     result.time_s = ParseNumbers(columns[6], 1, file, where + ": time")[0];
     results.push_back(result);
-  }
+  });
   return results;
 }
 
@@ -120,13 +130,7 @@ std::vector<FrameResult> ReadResultsJsonl(const fs::path& path) {
   const std::string text = ReadFileToString(path);
   const std::string file = path.string();
   std::vector<FrameResult> results;
-  std::istringstream stream(text);
-  std::string line;
-  int line_number = 0;
-  while (std::getline(stream, line)) {
-    ++line_number;
-    if (line.empty()) continue;
-    const std::string where = "line " + std::to_string(line_number);
+  ForEachNumberedLine(text, [&](const std::string& line, int, const std::string& where) {
     nlohmann::json document;
     try {
       document = nlohmann::json::parse(line);
@@ -162,7 +166,7 @@ std::vector<FrameResult> ReadResultsJsonl(const fs::path& path) {
       result.signals = document["signals"];
     }
     results.push_back(result);
-  }
+  });
   return results;
 }
 

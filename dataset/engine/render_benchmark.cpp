@@ -8,21 +8,11 @@
 #include "dataset/render/embree_scene.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/primitive_meshes.h"
+#include "dataset/core/statistics.h"
 #include "dataset/render/renderer.h"
 
 namespace rrbench {
 namespace fs = std::filesystem;
-namespace {
-
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t middle = values.size() / 2;
-  return values.size() % 2 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
-}
-
-}  // namespace
-
 void RenderBenchmarkOptions::Check() const {
   if (frames < 1) throw InputError("", "--frames", "expected at least 1 frame");
   if (repeats < 1) throw InputError("", "--repeats", "expected at least 1 repetition");
@@ -151,9 +141,9 @@ RenderBenchmarkResult RunRenderBenchmark(const RenderBenchmarkOptions& options) 
     std::error_code error;
     fs::remove_all(root, error);
   }
-  result.frames_per_s = Median(result.frames_per_s_runs);
-  result.mrays_per_s = Median(mrays_runs);
-  result.rays_only_mrays_per_s = Median(result.rays_only_mrays_per_s_runs);
+  result.frames_per_s = Median(result.frames_per_s_runs, 0.0);
+  result.mrays_per_s = Median(mrays_runs, 0.0);
+  result.rays_only_mrays_per_s = Median(result.rays_only_mrays_per_s_runs, 0.0);
   return result;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 #include "dataset/core/random.h"
 
 namespace rrbench {
@@ -67,28 +68,19 @@ nlohmann::json FieldsToJson(const std::vector<Field>& fields) {
   return json;
 }
 
-void FieldsFromJson(const nlohmann::json& json, const std::vector<Field>& fields,
-                    const std::string& source, const std::string& path) {
-  if (!json.is_object()) throw InputError(source, path, "expected an object");
-  for (const auto& [key, value] : json.items()) {
-    const Field* found = nullptr;
-    for (const Field& field : fields) {
-      if (key == field.name) found = &field;
-    }
-    if (!found) {
-      std::string known;
-      for (const Field& field : fields) known += (known.empty() ? "" : ", ") + std::string(field.name);
-      throw InputError(source, path + "." + key, "unknown key; known keys: " + known);
-    }
-    if (found->flag) {
-      if (!value.is_boolean()) throw InputError(source, path + "." + key, "expected true or false");
-      *found->flag = value.get<bool>();
-    } else if (found->integer) {
-      if (!value.is_number_integer()) throw InputError(source, path + "." + key, "expected an integer");
-      *found->integer = value.get<int>();
+/// Reads the fields present in the object `reader` over their current values; unknown keys are
+/// rejected by JsonReader, as everywhere else.
+void FieldsFromJson(const JsonReader& reader, const std::vector<Field>& fields) {
+  std::vector<std::string> names;
+  for (const Field& field : fields) names.emplace_back(field.name);
+  reader.RejectUnknownKeys(names);
+  for (const Field& field : fields) {
+    if (field.flag) {
+      reader.Read(field.name, *field.flag);
+    } else if (field.integer) {
+      reader.Read(field.name, *field.integer);
     } else {
-      if (!value.is_number()) throw InputError(source, path + "." + key, "expected a number");
-      *found->number = value.get<double>();
+      reader.Read(field.name, *field.number);
     }
   }
 }
@@ -280,9 +272,10 @@ nlohmann::json SensorModel::ToJson() const {
 }
 
 SensorModel SensorModel::FromJson(const nlohmann::json& json, const std::string& source) {
-  if (!json.is_object()) throw InputError(source, "sensor", "expected an object");
+  const JsonReader reader(json, source, "sensor");
+  reader.ExpectObject();
   SensorModel sensor;
-  const std::string type = json.value("type", std::string("perfect"));
+  const std::string type = reader.Has("type") ? reader["type"].String() : std::string("perfect");
   if (type == "perfect") {
     sensor.kind = Kind::kPerfect;
   } else if (type == "tof") {
@@ -292,19 +285,13 @@ SensorModel SensorModel::FromJson(const nlohmann::json& json, const std::string&
   } else {
     throw InputError(source, "sensor.type", "unknown type '" + type + "'; known: perfect, tof, stereo");
   }
-  for (const auto& [key, value] : json.items()) {
-    if (key == "type") continue;
-    if (key == "rgb") {
-      FieldsFromJson(value, Fields(sensor.rgb), source, "sensor.rgb");
-    } else if (key == "tof" && sensor.kind == Kind::kTof) {
-      FieldsFromJson(value, Fields(sensor.tof), source, "sensor.tof");
-    } else if (key == "stereo" && sensor.kind == Kind::kStereo) {
-      FieldsFromJson(value, Fields(sensor.stereo), source, "sensor.stereo");
-    } else {
-      throw InputError(source, "sensor." + key,
-                       "unknown key for type '" + type + "'; known keys: type, rgb, " +
-                           (type == "perfect" ? std::string() : type));
-    }
+  std::vector<std::string> allowed = {"type", "rgb"};
+  if (sensor.kind != Kind::kPerfect) allowed.push_back(type);
+  reader.RejectUnknownKeys(allowed);
+  if (reader.Has("rgb")) FieldsFromJson(reader["rgb"], Fields(sensor.rgb));
+  if (sensor.kind == Kind::kTof && reader.Has("tof")) FieldsFromJson(reader["tof"], Fields(sensor.tof));
+  if (sensor.kind == Kind::kStereo && reader.Has("stereo")) {
+    FieldsFromJson(reader["stereo"], Fields(sensor.stereo));
   }
   sensor.Check(source);
   return sensor;

@@ -67,11 +67,5 @@ TEST_CASE("Event windows and the success level are arguments", "[events]") {
   CHECK_THROWS(options.Check());
 }
 
-TEST_CASE("Median of an odd, even and empty list", "[events]") {
-  CHECK(Median({3.0, 1.0, 2.0}) == 2.0);
-  CHECK(Median({9.0, 1.0}) == 5.0);
-  CHECK(std::isnan(Median({})));
-}
-
 }  // namespace
 }  // namespace rrbench::metrics

@@ -78,5 +78,25 @@ TEST_CASE("A broken BOP results CSV names the line and the column", "[results_io
   CHECK_THAT(error_for("1,1.5,5,0.9,1 0 0 0 1 0 0 0 1,10 20 30,0.01\n"), Catch::Contains("line 3: im_id") && Catch::Contains("integer"));
 }
 
+TEST_CASE("Both results readers skip blank lines, accept CRLF and count every line", "[results_io]") {
+  testing::TemporaryDirectory temporary;
+  const fs::path csv_path = temporary.path() / "crlf.csv";
+  std::ofstream(csv_path) << "scene_id,im_id,obj_id,score,R,t,time\r\n\r\n"
+                          << "1,0,5,0.9,1 0 0 0 1 0 0 0 1,10 20 500,0.01\r\n\n"
+                          << "1,1,5,0.9,1 0 0 0 1 0 0 0 1,10 20 500,0.02\r\n";
+  const std::vector<FrameResult> csv = ReadBopResultsCsv(csv_path);
+  REQUIRE(csv.size() == 2);
+  CHECK(csv[1].time_s == 0.02);
+
+  const std::string good = R"({"scene_id":1,"im_id":0,"obj_id":5,"score":0.5,"cam_R_m2c":null,"cam_t_m2c":null})";
+  const fs::path jsonl_path = temporary.path() / "crlf.jsonl";
+  std::ofstream(jsonl_path) << good << "\r\n\n" << good << "\r\n";
+  CHECK(ReadResultsJsonl(jsonl_path).size() == 2);
+  std::ofstream(jsonl_path, std::ios::trunc) << good << "\n\n\n{\"scene_id\":\n";
+  CHECK_THROWS_WITH(ReadResultsJsonl(jsonl_path), Catch::Contains("line 4") && Catch::Contains("JSON"));
+  std::ofstream(csv_path, std::ios::trunc) << "\n1,0,5,0.9,1 0 0 0 1 0 0 0 1,10 20 500\n";
+  CHECK_THROWS_WITH(ReadBopResultsCsv(csv_path), Catch::Contains("line 2") && Catch::Contains("7 columns"));
+}
+
 }  // namespace
 }  // namespace rrbench

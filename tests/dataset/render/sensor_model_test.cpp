@@ -240,6 +240,12 @@ TEST_CASE("Sensor JSON round-trips and rejects unknown keys and types", "[sensor
   CHECK(back.ToJson() == sensor.ToJson());
   CHECK_THROWS_AS(SensorModel::FromJson({{"type", "lidar"}}), InputError);
   CHECK_THROWS_AS(SensorModel::FromJson({{"type", "tof"}, {"tof", {{"sigma", 1}}}}), InputError);
+  CHECK_THROWS_WITH(SensorModel::FromJson({{"type", "tof"}, {"tof", {{"sigma", 1}}}}, "s.json"),
+                    Catch::Contains("s.json") && Catch::Contains("sensor.tof.sigma") && Catch::Contains("unknown key"));
+  CHECK_THROWS_WITH(SensorModel::FromJson({{"type", "perfect"}, {"tof", nlohmann::json::object()}}),
+                    Catch::Contains("sensor.tof") && Catch::Contains("unknown key"));
+  CHECK_THROWS_AS(SensorModel::FromJson({{"type", 3}}), InputError);
+  CHECK_THROWS_AS(SensorModel::FromJson({{"rgb", {{"motion_blur_samples", 1.5}}}}), InputError);
   CHECK_THROWS_AS(SensorModel::FromJson({{"type", "tof"}, {"stereo", nlohmann::json::object()}}), InputError);
   CHECK_THROWS_AS(SensorModel::FromJson({{"type", "stereo"}, {"stereo", {{"baseline", -1.0}}}}), InputError);
 }
