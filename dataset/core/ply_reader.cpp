@@ -320,6 +320,133 @@ std::optional<std::vector<int>> FindGroup(
   return std::nullopt;
 }
 
+/// How the records of one element are read: which properties hold what, and how many records
+/// to reserve room for.
+struct ElementLayout {
+  bool is_vertex = false, is_face = false;
+  std::optional<std::vector<int>> position, normal, color, uv;  ///< vertex property indices
+  int index_list = -1;  ///< face: the vertex index list property
+  size_t reserve = 0;
+};
+
+/// The layout of `element`, checking what the element must have; reserves room in `mesh`.
+/// `has_vertices` says whether a vertex element came before (a second one is an error).
+ElementLayout PlanElement(const PlyElement& element, const PlyHeader& header, const BodyReader& reader,
+                          const std::string& file, bool* has_vertices, Mesh& mesh) {
+  ElementLayout layout;
+  // The smallest a record can be (an ASCII value takes a character and a separator) bounds the
+  // count the rest of the file can hold, so a corrupt count cannot exhaust memory.
+  size_t record_bytes = 0;
+  for (const PlyProperty& property : element.properties) {
+    const PlyType first_type = property.is_list ? property.count_type : property.type;
+    record_bytes += header.format == PlyFormat::kAscii ? 2 : TypeSize(first_type);
+  }
+  const uint64_t max_records =
+      record_bytes == 0 ? element.count : (reader.Remaining() + 1) / record_bytes;
+  if (header.format != PlyFormat::kAscii && element.count > max_records) {
+    throw InputError(file, "element " + element.name,
+                     "expected " + std::to_string(element.count) +
+                         " records, the file ends early (truncated?)");
+  }
+  layout.reserve = static_cast<size_t>(std::min(element.count, max_records));
+  layout.is_vertex = element.name == "vertex";
+  layout.is_face = element.name == "face";
+  if (layout.is_vertex) {
+    if (*has_vertices) throw InputError(file, "element vertex", "expected one vertex element");
+    *has_vertices = true;
+    layout.position = FindGroup(element, {{"x", "y", "z"}});
+    if (!layout.position) throw InputError(file, "element vertex", "expected properties x, y and z");
+    layout.normal = FindGroup(element, {{"nx", "ny", "nz"}});
+    layout.color = FindGroup(element, {{"red", "green", "blue"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}});
+    layout.uv = FindGroup(element, {{"texture_u", "texture_v"}, {"s", "t"}, {"u", "v"}});
+    mesh.vertices.reserve(layout.reserve);
+    if (layout.normal) mesh.normals.reserve(layout.reserve);
+    if (layout.color) mesh.colors.reserve(layout.reserve);
+    if (layout.uv) mesh.uvs.reserve(layout.reserve);
+  }
+  if (layout.is_face) {
+    for (size_t i = 0; i < element.properties.size(); ++i) {
+      const PlyProperty& property = element.properties[i];
+      if (property.is_list &&
+          (property.name == "vertex_indices" || property.name == "vertex_index")) {
+        layout.index_list = static_cast<int>(i);
+        break;
+      }
+    }
+    if (layout.index_list < 0) {
+      throw InputError(file, "element face", "expected a list property vertex_indices");
+    }
+    if (IsFloatType(element.properties[layout.index_list].type)) {
+      throw InputError(file, "element face", "expected integer vertex indices");
+    }
+    mesh.triangles.reserve(layout.reserve);
+  }
+  return layout;
+}
+
+/// Reads the records of `element` into `mesh`: vertices with their normals, colours and
+/// texture coordinates, faces fanned into triangles (indices checked against vertex_count).
+void ReadRecords(const PlyElement& element, const ElementLayout& layout, uint64_t vertex_count,
+                 const std::string& file, BodyReader& reader, Mesh& mesh) {
+  std::vector<double> scalars(element.properties.size(), 0.0);
+  std::vector<int> polygon;
+  for (uint64_t record = 0; record < element.count; ++record) {
+    reader.SetRecord(element.name, record);
+    for (size_t p = 0; p < element.properties.size(); ++p) {
+      const PlyProperty& property = element.properties[p];
+      if (!property.is_list) {
+        scalars[p] = reader.Read(property.type);
+        continue;
+      }
+      const double count = reader.Read(property.count_type);
+      if (!(count >= 0.0) || count != std::floor(count)) {
+        throw InputError(file, reader.Context() + " " + property.name,
+                         "expected a non-negative integer list length");
+      }
+      const bool keep = static_cast<int>(p) == layout.index_list;
+      if (keep) polygon.clear();
+      for (uint64_t k = 0; k < static_cast<uint64_t>(count); ++k) {
+        const double value = reader.Read(property.type);
+        if (!keep) continue;
+        if (!(value >= 0.0 && value < static_cast<double>(vertex_count)) ||
+            value != std::floor(value)) {
+          throw InputError(file, reader.Context(),
+                           "expected vertex indices in [0, " + std::to_string(vertex_count) +
+                               "), got " + FormatNumber(value));
+        }
+        polygon.push_back(static_cast<int>(value));
+      }
+      if (keep) {
+        if (polygon.size() < 3) {
+          throw InputError(file, reader.Context(),
+                           "expected at least 3 vertex indices, got " +
+                               std::to_string(polygon.size()));
+        }
+        for (size_t k = 1; k + 1 < polygon.size(); ++k) {
+          mesh.triangles.emplace_back(polygon[0], polygon[k], polygon[k + 1]);
+        }
+      }
+    }
+    if (layout.is_vertex) {
+      const std::vector<int>& xyz = *layout.position;
+      mesh.vertices.emplace_back(scalars[xyz[0]], scalars[xyz[1]], scalars[xyz[2]]);
+      if (layout.normal) {
+        mesh.normals.emplace_back(scalars[(*layout.normal)[0]], scalars[(*layout.normal)[1]],
+                                  scalars[(*layout.normal)[2]]);
+      }
+      if (layout.color) {
+        Eigen::Vector3d rgb;
+        for (int c = 0; c < 3; ++c) {
+          const int index = (*layout.color)[c];
+          rgb[c] = scalars[index] * ColorScale(element.properties[index].type);
+        }
+        mesh.colors.push_back(rgb);
+      }
+      if (layout.uv) mesh.uvs.emplace_back(scalars[(*layout.uv)[0]], scalars[(*layout.uv)[1]]);
+    }
+  }
+}
+
 }  // namespace
 
 Mesh ReadPly(const std::filesystem::path& path) {
@@ -340,116 +467,10 @@ Mesh ReadPly(const std::filesystem::path& path) {
 
   Mesh mesh;
   bool has_vertices = false;
-  std::vector<double> scalars;
   for (const PlyElement& element : header.elements) {
-    // The smallest a record can be (an ASCII value takes a character and a separator) bounds the
-    // count the rest of the file can hold, so a corrupt count cannot exhaust memory.
-    size_t record_bytes = 0;
-    for (const PlyProperty& property : element.properties) {
-      const PlyType first_type = property.is_list ? property.count_type : property.type;
-      record_bytes += header.format == PlyFormat::kAscii ? 2 : TypeSize(first_type);
-    }
-    const uint64_t max_records =
-        record_bytes == 0 ? element.count : (reader.Remaining() + 1) / record_bytes;
-    if (header.format != PlyFormat::kAscii && element.count > max_records) {
-      throw InputError(file, "element " + element.name,
-                       "expected " + std::to_string(element.count) +
-                           " records, the file ends early (truncated?)");
-    }
-    const size_t reserve = static_cast<size_t>(std::min(element.count, max_records));
-    const bool is_vertex = element.name == "vertex";
-    const bool is_face = element.name == "face";
-    std::optional<std::vector<int>> position, normal, color, uv;
-    int index_list = -1;
-    if (is_vertex) {
-      if (has_vertices) throw InputError(file, "element vertex", "expected one vertex element");
-      has_vertices = true;
-      position = FindGroup(element, {{"x", "y", "z"}});
-      if (!position) throw InputError(file, "element vertex", "expected properties x, y and z");
-      normal = FindGroup(element, {{"nx", "ny", "nz"}});
-      color = FindGroup(element, {{"red", "green", "blue"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}});
-      uv = FindGroup(element, {{"texture_u", "texture_v"}, {"s", "t"}, {"u", "v"}});
-      mesh.vertices.reserve(reserve);
-      if (normal) mesh.normals.reserve(reserve);
-      if (color) mesh.colors.reserve(reserve);
-      if (uv) mesh.uvs.reserve(reserve);
-    }
-    if (is_face) {
-      for (size_t i = 0; i < element.properties.size(); ++i) {
-        const PlyProperty& property = element.properties[i];
-        if (property.is_list &&
-            (property.name == "vertex_indices" || property.name == "vertex_index")) {
-          index_list = static_cast<int>(i);
-          break;
-        }
-      }
-      if (index_list < 0) {
-        throw InputError(file, "element face", "expected a list property vertex_indices");
-      }
-      if (IsFloatType(element.properties[index_list].type)) {
-        throw InputError(file, "element face", "expected integer vertex indices");
-      }
-      mesh.triangles.reserve(reserve);
-    }
-
+    const ElementLayout layout = PlanElement(element, header, reader, file, &has_vertices, mesh);
     if (element.properties.empty()) continue;  // records without data, whatever their count
-    scalars.assign(element.properties.size(), 0.0);
-    std::vector<int> polygon;
-    for (uint64_t record = 0; record < element.count; ++record) {
-      reader.SetRecord(element.name, record);
-      for (size_t p = 0; p < element.properties.size(); ++p) {
-        const PlyProperty& property = element.properties[p];
-        if (!property.is_list) {
-          scalars[p] = reader.Read(property.type);
-          continue;
-        }
-        const double count = reader.Read(property.count_type);
-        if (!(count >= 0.0) || count != std::floor(count)) {
-          throw InputError(file, reader.Context() + " " + property.name,
-                           "expected a non-negative integer list length");
-        }
-        const bool keep = static_cast<int>(p) == index_list;
-        if (keep) polygon.clear();
-        for (uint64_t k = 0; k < static_cast<uint64_t>(count); ++k) {
-          const double value = reader.Read(property.type);
-          if (!keep) continue;
-          if (!(value >= 0.0 && value < static_cast<double>(vertex_count)) ||
-              value != std::floor(value)) {
-            throw InputError(file, reader.Context(),
-                             "expected vertex indices in [0, " + std::to_string(vertex_count) +
-                                 "), got " + FormatNumber(value));
-          }
-          polygon.push_back(static_cast<int>(value));
-        }
-        if (keep) {
-          if (polygon.size() < 3) {
-            throw InputError(file, reader.Context(),
-                             "expected at least 3 vertex indices, got " +
-                                 std::to_string(polygon.size()));
-          }
-          for (size_t k = 1; k + 1 < polygon.size(); ++k) {
-            mesh.triangles.emplace_back(polygon[0], polygon[k], polygon[k + 1]);
-          }
-        }
-      }
-      if (is_vertex) {
-        const std::vector<int>& xyz = *position;
-        mesh.vertices.emplace_back(scalars[xyz[0]], scalars[xyz[1]], scalars[xyz[2]]);
-        if (normal) {
-          mesh.normals.emplace_back(scalars[(*normal)[0]], scalars[(*normal)[1]],
-                                    scalars[(*normal)[2]]);
-        }
-        if (color) {
-          Eigen::Vector3d rgb;
-          for (int c = 0; c < 3; ++c) {
-            const int index = (*color)[c];
-            rgb[c] = scalars[index] * ColorScale(element.properties[index].type);
-          }
-          mesh.colors.push_back(rgb);
-        }
-        if (uv) mesh.uvs.emplace_back(scalars[(*uv)[0]], scalars[(*uv)[1]]);
-      }
-    }
+    ReadRecords(element, layout, vertex_count, file, reader, mesh);
   }
 
   if (!header.texture_file.empty()) {

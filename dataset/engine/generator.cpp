@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -337,6 +338,61 @@ Rigid3d InterpolatePose(const std::vector<Rigid3d>& poses, double frame_rate_hz,
                  (1.0 - fraction) * a.translation + fraction * b.translation);
 }
 
+namespace {
+
+/// Adds the description's meshes and objects to `scene` (instance i = object i); returns the
+/// indices of the objects with obj_id > 0, in ground-truth order.
+std::vector<int> AddToScene(const SceneDescription& description, EmbreeScene& scene) {
+  std::vector<int> mesh_handles;
+  for (size_t i = 0; i < description.meshes.size(); ++i) {
+    mesh_handles.push_back(scene.AddMesh(
+        description.meshes[i],
+        description.mesh_names.empty() ? "mesh " + std::to_string(i) : description.mesh_names[i]));
+  }
+  std::vector<int> gt_objects;
+  for (size_t i = 0; i < description.objects.size(); ++i) {
+    const SceneObject& object = description.objects[i];
+    scene.AddInstance(mesh_handles[object.mesh], object.obj_id, object.material);
+    if (object.obj_id > 0) gt_objects.push_back(static_cast<int>(i));
+  }
+  return gt_objects;
+}
+
+/// Motion blur and rolling shutter: the exposure around frame time `t` averaged over sub-frame
+/// time samples, each band of rows at its own readout time, instances moved for each by
+/// `place(time)` (which returns the lights of that time). Adds the rays cast to `ray_count`.
+cv::Mat ExposeRgb(const Renderer& renderer, const SceneDescription& description,
+                  const std::function<Lighting(double)>& place, double t, int64_t* ray_count) {
+  const Intrinsics& intrinsics = description.intrinsics;
+  const RgbParameters& rgb_parameters = description.sensor.rgb;
+  const int blur_samples = rgb_parameters.exposure_s > 0.0 ? rgb_parameters.motion_blur_samples : 1;
+  const int bands = rgb_parameters.rolling_shutter_row_s > 0.0 ? rgb_parameters.rolling_shutter_bands : 1;
+  cv::Mat rgb(intrinsics.height, intrinsics.width, CV_32FC3, cv::Scalar::all(0));
+  RenderOptions pass;
+  pass.shadows = description.shadows;
+  pass.object_masks = false;
+  for (int sample = 0; sample < blur_samples; ++sample) {
+    const double offset = blur_samples > 1
+                              ? ((sample + 0.5) / blur_samples - 0.5) * rgb_parameters.exposure_s
+                              : 0.0;
+    for (int band = 0; band < bands; ++band) {
+      pass.row_begin = band * intrinsics.height / bands;
+      pass.row_end = (band + 1) * intrinsics.height / bands;
+      const double centre_row = 0.5 * (pass.row_begin + pass.row_end - 1);
+      const double readout =
+          rgb_parameters.rolling_shutter_row_s * (centre_row - 0.5 * (intrinsics.height - 1));
+      const RenderOutput partial = renderer.Render(intrinsics, place(t + offset + readout), pass);
+      *ray_count += partial.ray_count;
+      const cv::Range rows(pass.row_begin, pass.row_end);
+      rgb.rowRange(rows) += partial.rgb.rowRange(rows);
+    }
+  }
+  rgb /= static_cast<double>(blur_samples);
+  return rgb;
+}
+
+}  // namespace
+
 GeneratorReport GenerateScene(const SceneDescription& description, const fs::path& scene_dir,
                               const GeneratorOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -350,18 +406,7 @@ GeneratorReport GenerateScene(const SceneDescription& description, const fs::pat
   EmbreeSceneOptions scene_options;
   scene_options.thread_count = options.render_threads;
   EmbreeScene scene(scene_options);
-  std::vector<int> mesh_handles;
-  for (size_t i = 0; i < description.meshes.size(); ++i) {
-    mesh_handles.push_back(scene.AddMesh(
-        description.meshes[i],
-        description.mesh_names.empty() ? "mesh " + std::to_string(i) : description.mesh_names[i]));
-  }
-  std::vector<int> gt_objects;  // object indices with obj_id > 0, in gt order
-  for (size_t i = 0; i < description.objects.size(); ++i) {
-    const SceneObject& object = description.objects[i];
-    scene.AddInstance(mesh_handles[object.mesh], object.obj_id, object.material);
-    if (object.obj_id > 0) gt_objects.push_back(static_cast<int>(i));
-  }
+  const std::vector<int> gt_objects = AddToScene(description, scene);
   RendererOptions renderer_options;
   renderer_options.thread_count = options.render_threads;
   const Renderer renderer(scene, renderer_options);
@@ -425,32 +470,9 @@ GeneratorReport GenerateScene(const SceneDescription& description, const fs::pat
     render_options.visibility_delta_m = description.visibility_delta_m;
     RenderOutput render = renderer.Render(intrinsics, lighting, render_options);
     report.ray_count += render.ray_count;
-    cv::Mat rgb = render.rgb;
-    if (blur_samples > 1 || bands > 1) {
-      // Motion blur and rolling shutter: the exposure averaged over sub-frame time samples,
-      // each band of rows at its own readout time, instances moved for each.
-      rgb = cv::Mat(intrinsics.height, intrinsics.width, CV_32FC3, cv::Scalar::all(0));
-      RenderOptions pass;
-      pass.shadows = description.shadows;
-      pass.object_masks = false;
-      for (int sample = 0; sample < blur_samples; ++sample) {
-        const double offset = blur_samples > 1
-                                  ? ((sample + 0.5) / blur_samples - 0.5) * rgb_parameters.exposure_s
-                                  : 0.0;
-        for (int band = 0; band < bands; ++band) {
-          pass.row_begin = band * intrinsics.height / bands;
-          pass.row_end = (band + 1) * intrinsics.height / bands;
-          const double centre_row = 0.5 * (pass.row_begin + pass.row_end - 1);
-          const double readout =
-              rgb_parameters.rolling_shutter_row_s * (centre_row - 0.5 * (intrinsics.height - 1));
-          const RenderOutput partial = renderer.Render(intrinsics, place(t + offset + readout), pass);
-          report.ray_count += partial.ray_count;
-          const cv::Range rows(pass.row_begin, pass.row_end);
-          rgb.rowRange(rows) += partial.rgb.rowRange(rows);
-        }
-      }
-      rgb /= static_cast<double>(blur_samples);
-    }
+    const cv::Mat rgb = blur_samples > 1 || bands > 1
+                            ? ExposeRgb(renderer, description, place, t, &report.ray_count)
+                            : render.rgb;
     FrameJob job;
     job.image_id = image_id;
     const uint64_t frame_seed = DeriveSeed(description.seed, static_cast<uint64_t>(image_id));

@@ -96,15 +96,11 @@ SceneEpisodes AnnotateScene(const fs::path& scene_dir, const EventAnnotationOpti
   return result;
 }
 
-BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const GenerateOptions& options) {
-  const uint64_t seed = options.seed.value_or(preset.seed);
-  AssetLibrary assets(options.assets_dir);
-  for (const PresetFamily& family : preset.families) {
-    for (const auto& [name, file] : family.script.asset_files) {
-      assets.AddFile(name, file.mesh, file.options, family.script.source.string());
-    }
-  }
-  // Plan every video first (cheap, deterministic), then render them.
+namespace {
+
+/// Every video of the preset planned (cheap, deterministic): scene ids count up from 1 through
+/// the families in order, each video's seed derived from the benchmark seed and its scene id.
+std::vector<PlannedVideo> PlanVideos(const Preset& preset, const fs::path& out, uint64_t seed, AssetLibrary& assets) {
   std::vector<PlannedVideo> videos;
   int scene_id = 1;
   for (size_t family = 0; family < preset.families.size(); ++family) {
@@ -119,8 +115,11 @@ BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const
       ++scene_id;
     }
   }
-  ClaimOutput(out, preset.name, seed);
+  return videos;
+}
 
+/// Renders the planned videos, `options.jobs` at a time, reporting progress per frame and video.
+void RenderVideos(const std::vector<PlannedVideo>& videos, const GenerateOptions& options) {
   GenerateProgress progress;
   progress.videos_total = static_cast<int>(videos.size());
   for (const PlannedVideo& video : videos) progress.frames_total += video.build.description.frame_count();
@@ -161,14 +160,18 @@ BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const
     if (failure) std::rethrow_exception(failure);
   }
 
-  // Annotation, in scene order so that episode and event ids count up through the benchmark.
+}
+
+/// Annotates the rendered videos in scene order, so that episode and event ids count up through
+/// the benchmark, and gathers benchmark.json's content; `tracked` gets obj_id -> asset name.
+BenchmarkInfo AnnotateVideos(const Preset& preset, uint64_t seed, const std::vector<PlannedVideo>& videos,
+                             const GenerateOptions& options, std::map<int, std::string>& tracked) {
   BenchmarkInfo info;
   info.preset = preset.name;
   info.seed = seed;
   info.generator_version = RRBENCH_VERSION;
   info.families.resize(preset.families.size());
   int next_episode = 0, next_event = 0;
-  std::map<int, std::string> tracked;  // obj_id -> asset name
   std::map<std::string, int64_t> frames_per_family;
   double max_grasp_error = 0.0;
   for (const PlannedVideo& video : videos) {
@@ -209,7 +212,11 @@ BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const
   }
   info.extra["franka_max_grasp_error_m"] = max_grasp_error;
 
-  // Models of the tracked objects, in millimetres as BOP keeps them.
+  return info;
+}
+
+/// The models of the tracked objects, in millimetres as BOP keeps them, and models_info.json.
+void WriteModels(const std::map<int, std::string>& tracked, AssetLibrary& assets, const fs::path& out) {
   std::map<int, ModelInfo> model_infos;
   const fs::path models_dir = out / "models";
   for (const auto& [obj_id, name] : tracked) {
@@ -224,6 +231,24 @@ BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const
     model_infos[obj_id] = ComputeModelInfo(asset.mesh);
   }
   WriteModelsInfo(model_infos, models_dir);
+}
+
+}  // namespace
+
+BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const GenerateOptions& options) {
+  const uint64_t seed = options.seed.value_or(preset.seed);
+  AssetLibrary assets(options.assets_dir);
+  for (const PresetFamily& family : preset.families) {
+    for (const auto& [name, file] : family.script.asset_files) {
+      assets.AddFile(name, file.mesh, file.options, family.script.source.string());
+    }
+  }
+  const std::vector<PlannedVideo> videos = PlanVideos(preset, out, seed, assets);
+  ClaimOutput(out, preset.name, seed);
+  RenderVideos(videos, options);
+  std::map<int, std::string> tracked;  // obj_id -> asset name
+  BenchmarkInfo info = AnnotateVideos(preset, seed, videos, options, tracked);
+  WriteModels(tracked, assets, out);
   WriteBenchmarkInfo(info, out);
   return info;
 }

@@ -314,6 +314,258 @@ struct Box {
   }
 };
 
+/// What the shading pass needs of every instance of the scene, by instance index.
+std::vector<InstanceView> MakeInstanceViews(const EmbreeScene& scene) {
+  std::vector<InstanceView> views(scene.instance_count());
+  for (int instance = 0; instance < scene.instance_count(); ++instance) {
+    InstanceView& view = views[instance];
+    view.mesh = &scene.mesh(scene.instance_mesh(instance));
+    view.face_normals = &scene.face_normals(scene.instance_mesh(instance));
+    view.smooth_faces = &scene.smooth_faces(scene.instance_mesh(instance));
+    view.material = &scene.instance_material(instance);
+    view.procedural = view.material->procedural.kind != ProceduralTexture::Kind::kNone;
+    view.rotation = scene.instance_pose(instance).rotation;
+    view.translation = scene.instance_pose(instance).translation;
+    view.obj_id = scene.instance_obj_id(instance);
+    view.visible = scene.instance_visible(instance);
+  }
+  return views;
+}
+
+/// Blinn-Phong terms below 1e-4 (a fortieth of an 8-bit step) are skipped:
+/// specular * cos(n, h)^shininess >= 1e-4 needs cos(n, h) above this cutoff, per instance.
+std::vector<double> SpecularCutoffs(const std::vector<InstanceView>& views) {
+  std::vector<double> specular_cutoff(views.size());
+  for (size_t instance = 0; instance < views.size(); ++instance) {
+    const Material& material = *views[instance].material;
+    specular_cutoff[instance] =
+        material.specular > 0.0 ? std::pow(std::min(1.0, 1e-4 / material.specular), 1.0 / material.shininess) : 1.0;
+  }
+  return specular_cutoff;
+}
+
+/// A pixel rectangle [column_begin, column_end) x [row_begin, row_end) on bop_toolkit's canvas
+/// of 3x the image (columns from -width to 2 width, rows likewise).
+struct CanvasRect {
+  int column_begin = 0, row_begin = 0, column_end = 0, row_end = 0;
+};
+
+/// Where the object alone is traced: the projection of the mesh's bounding box clipped to the
+/// half-space in front of the camera (a convex polytope there projects into the hull of its
+/// vertices' projections), on the canvas. A box wholly behind the camera gives an empty rectangle.
+CanvasRect ObjectCanvas(const InstanceView& view, const Intrinsics& intrinsics) {
+  const int width = intrinsics.width, height = intrinsics.height;
+  CanvasRect canvas{-width, -height, 2 * width, 2 * height};
+  const Eigen::AlignedBox3d box = BoundingBox(view.mesh->vertices);
+  Eigen::Vector3d corners[8];
+  for (int corner = 0; corner < 8; ++corner) {
+    corners[corner] =
+        view.rotation * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)) +
+        view.translation;
+  }
+  constexpr double kNearZ = 1e-9;
+  std::vector<Eigen::Vector3d> front;
+  for (int a = 0; a < 8; ++a) {
+    if (corners[a].z() > kNearZ) front.push_back(corners[a]);
+    for (int bit = 1; bit < 8; bit <<= 1) {  // the 12 edges join corners one bit apart
+      const int b = a | bit;
+      if (b == a) continue;
+      const double za = corners[a].z() - kNearZ, zb = corners[b].z() - kNearZ;
+      if ((za > 0) != (zb > 0)) {
+        front.push_back(corners[a] + za / (za - zb) * (corners[b] - corners[a]));
+      }
+    }
+  }
+  if (front.empty()) {
+    canvas.column_end = canvas.column_begin;  // nothing in front of the camera: an empty rectangle
+    return canvas;
+  }
+  double min_u = std::numeric_limits<double>::max(), min_v = min_u;
+  double max_u = std::numeric_limits<double>::lowest(), max_v = max_u;
+  for (const Eigen::Vector3d& point : front) {
+    const Eigen::Vector2d pixel = intrinsics.Project(
+        Eigen::Vector3d(point.x(), point.y(), std::max(point.z(), kNearZ)));
+    min_u = std::min(min_u, pixel.x());
+    max_u = std::max(max_u, pixel.x());
+    min_v = std::min(min_v, pixel.y());
+    max_v = std::max(max_v, pixel.y());
+  }
+  auto clamp = [](double value, int low, int high) {
+    return static_cast<int>(std::min<double>(std::max<double>(value, low), high));
+  };
+  canvas.column_begin = clamp(std::floor(min_u + 0.5) - 1, -width, 2 * width);
+  canvas.column_end = clamp(std::floor(max_u + 0.5) + 2, -width, 2 * width);
+  canvas.row_begin = clamp(std::floor(min_v + 0.5) - 1, -height, 2 * height);
+  canvas.row_end = clamp(std::floor(max_v + 0.5) + 2, -height, 2 * height);
+  return canvas;
+}
+
+/// The amodal and visible masks and bop_toolkit's GtInfo of one object from its depth alone
+/// (`alone`, over `canvas`) and the scene depth: a pixel is visible where the object's distance
+/// exceeds the scene's by at most visibility_delta_m, or the scene has no depth there.
+ObjectRender MaskObject(int instance, int obj_id, const cv::Mat& alone, const CanvasRect& canvas,
+                        const cv::Mat& scene_depth_image, const Intrinsics& intrinsics,
+                        double visibility_delta_m) {
+  const int width = intrinsics.width, height = intrinsics.height;
+  ObjectRender object;
+  object.instance = instance;
+  object.obj_id = obj_id;
+  object.mask = cv::Mat(height, width, CV_8U, cv::Scalar(0));
+  object.mask_visib = cv::Mat(height, width, CV_8U, cv::Scalar(0));
+  Box box_all, box_visib;
+  int count_all = 0, count_in_image = 0, count_valid = 0, count_visib = 0;
+  for (int r = 0; r < alone.rows; ++r) {
+    const int row = r + canvas.row_begin;
+    const float* depth_alone = alone.ptr<float>(r);
+    for (int c = 0; c < alone.cols; ++c) {
+      if (!(depth_alone[c] > 0.0f)) continue;
+      const int column = c + canvas.column_begin;
+      ++count_all;
+      box_all.Extend(column, row);
+      if (column < 0 || row < 0 || column >= width || row >= height) continue;
+      ++count_in_image;
+      object.mask.at<uint8_t>(row, column) = 255;
+      const float scene_depth = scene_depth_image.at<float>(row, column);
+      if (scene_depth > 0.0f) ++count_valid;
+      // bop_toolkit's distances: depth times the length of the pixel's ray with z = 1.
+      const double x = (column - intrinsics.cx) / intrinsics.fx;
+      const double y = (row - intrinsics.cy) / intrinsics.fy;
+      const double ray_length = std::sqrt(1.0 + x * x + y * y);
+      const double difference =
+          (static_cast<double>(depth_alone[c]) - scene_depth) * ray_length;
+      if (difference <= visibility_delta_m || scene_depth == 0.0f) {
+        ++count_visib;
+        box_visib.Extend(column, row);
+        object.mask_visib.at<uint8_t>(row, column) = 255;
+      }
+    }
+  }
+  object.px_count_in_image = count_in_image;
+  object.info.px_count_all = count_all;
+  object.info.px_count_valid = count_valid;
+  object.info.px_count_visib = count_visib;
+  object.info.visib_fract = count_all > 0 ? static_cast<double>(count_visib) / count_all : 0.0;
+  if (count_visib > 0) {
+    object.info.bbox_obj = box_all.Bop();
+    object.info.bbox_visib = box_visib.Bop();
+  }
+  return object;
+}
+
+/// What the shading pass of one Render call reads.
+struct ShadingContext {
+  const Intrinsics& intrinsics;
+  RTCScene top;
+  const std::vector<InstanceView>& views;
+  const std::vector<Eigen::Vector3d>& to_light;  ///< unit, towards each light
+  const Lighting& lighting;
+  const RenderOptions& options;
+  const std::vector<double>& specular_cutoff;
+  cv::Vec3f background;
+  bool reference;
+};
+
+/// Traces and shades the pixels of one tile [x0, x1) x [y0, y1) into `output` (depth, instance
+/// ids, incidence, and RGB with shadows when options.color); returns the rays cast.
+int64_t ShadeTile(const ShadingContext& context, int x0, int y0, int x1, int y1, RenderOutput& output) {
+  int64_t tile_rays = 0;
+  RayBlock block, shadow_block;
+  Hit hits[kLanes];
+  SurfacePoint surfaces[kLanes];
+  Eigen::Vector3d albedo[kLanes];
+  Eigen::Vector3d radiance[kLanes];
+  Eigen::Vector3d to_eye[kLanes];
+  double ray_length[kLanes];
+  bool occluded[kLanes];
+  for (int row = y0; row < y1; row += kBlockHeight) {
+    for (int column = x0; column < x1; column += kBlockWidth) {
+      tile_rays += MakeCameraRays(context.intrinsics, column, row, x1, y1, nullptr, nullptr, block);
+      Intersect(context.top, block, hits, context.reference);
+      bool any_hit = false;
+      for (int lane = 0; lane < kLanes; ++lane) {
+        if (!block.valid[lane]) continue;
+        if (hits[lane].instance < 0) {
+          const int r = block.row[lane], c = block.column[lane];
+          output.depth.at<float>(r, c) = 0.0f;
+          output.instance_ids.at<int>(r, c) = -1;
+          output.incidence_cos.at<float>(r, c) = 0.0f;
+          if (context.options.color) output.rgb.at<cv::Vec3f>(r, c) = context.background;
+          continue;
+        }
+        any_hit = true;
+        const Eigen::Vector3d ray(block.dir[0][lane], block.dir[1][lane], block.dir[2][lane]);
+        ray_length[lane] = ray.norm();
+        const InstanceView& view = context.views[hits[lane].instance];
+        surfaces[lane] = Surface(view, hits[lane], ray, context.options.color);
+        to_eye[lane] = -ray / ray_length[lane];
+        const int r = block.row[lane], c = block.column[lane];
+        output.depth.at<float>(r, c) = hits[lane].t;
+        output.instance_ids.at<int>(r, c) = hits[lane].instance;
+        output.incidence_cos.at<float>(r, c) =
+            static_cast<float>(surfaces[lane].geometric_normal.dot(to_eye[lane]));
+        if (context.options.color) {
+          albedo[lane] = Albedo(view, hits[lane]);
+          radiance[lane] = albedo[lane].cwiseProduct(context.lighting.ambient);
+        }
+      }
+      if (!context.options.color || !any_hit) continue;
+      for (size_t light = 0; light < context.lighting.lights.size(); ++light) {
+        const Eigen::Vector3d& l = context.to_light[light];
+        int shadow_active = 0;
+        for (int lane = 0; lane < kLanes; ++lane) {
+          shadow_block.valid[lane] = 0;
+          if (!block.valid[lane] || hits[lane].instance < 0) continue;
+          if (surfaces[lane].geometric_normal.dot(l) <= 0.0) continue;  // faces away
+          if (!context.options.shadows) {
+            shadow_block.valid[lane] = -1;
+            continue;
+          }
+          // Offset along the normal scaled with distance: float hit points carry ~1e-7
+          // relative error, and a too-small offset makes the surface shadow itself.
+          const double offset = 1e-4 * std::max(1.0, hits[lane].t * ray_length[lane]);
+          const Eigen::Vector3d origin =
+              surfaces[lane].point_in_cam + offset * surfaces[lane].geometric_normal;
+          for (int k = 0; k < 3; ++k) {
+            shadow_block.org[k][lane] = static_cast<float>(origin[k]);
+            shadow_block.dir[k][lane] = static_cast<float>(l[k]);
+          }
+          shadow_block.valid[lane] = -1;
+          ++shadow_active;
+        }
+        if (context.options.shadows && shadow_active > 0) {
+          tile_rays += shadow_active;
+          Occluded(context.top, shadow_block, occluded, context.reference);
+        } else {
+          for (bool& o : occluded) o = false;
+        }
+        for (int lane = 0; lane < kLanes; ++lane) {
+          if (!shadow_block.valid[lane] || occluded[lane]) continue;
+          const SurfacePoint& surface = surfaces[lane];
+          const Material& material = *context.views[hits[lane].instance].material;
+          const double diffuse = std::max(0.0, surface.normal.dot(l));
+          double specular = 0.0;
+          if (diffuse > 0.0 && material.specular > 0.0) {
+            const double cos_half = surface.normal.dot((l + to_eye[lane]).normalized());
+            if (cos_half > context.specular_cutoff[hits[lane].instance]) {
+              specular = material.specular * Power(cos_half, material.shininess);
+            }
+          }
+          radiance[lane] += (diffuse * albedo[lane] + Eigen::Vector3d::Constant(specular))
+                                .cwiseProduct(context.lighting.lights[light].color);
+        }
+      }
+      for (int lane = 0; lane < kLanes; ++lane) {
+        if (!block.valid[lane] || hits[lane].instance < 0) continue;
+        output.rgb.at<cv::Vec3f>(block.row[lane], block.column[lane]) =
+            cv::Vec3f(static_cast<float>(radiance[lane].x()),
+                      static_cast<float>(radiance[lane].y()),
+                      static_cast<float>(radiance[lane].z()));
+      }
+    }
+  }
+  return tile_rays;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -428,19 +680,7 @@ RenderOutput Renderer::Render(const Intrinsics& intrinsics, const Lighting& ligh
   const int row_begin = std::max(0, options.row_begin);
   const int row_end = options.row_end < 0 ? height : std::min(options.row_end, height);
 
-  std::vector<InstanceView> views(scene.instance_count());
-  for (int instance = 0; instance < scene.instance_count(); ++instance) {
-    InstanceView& view = views[instance];
-    view.mesh = &scene.mesh(scene.instance_mesh(instance));
-    view.face_normals = &scene.face_normals(scene.instance_mesh(instance));
-    view.smooth_faces = &scene.smooth_faces(scene.instance_mesh(instance));
-    view.material = &scene.instance_material(instance);
-    view.procedural = view.material->procedural.kind != ProceduralTexture::Kind::kNone;
-    view.rotation = scene.instance_pose(instance).rotation;
-    view.translation = scene.instance_pose(instance).translation;
-    view.obj_id = scene.instance_obj_id(instance);
-    view.visible = scene.instance_visible(instance);
-  }
+  const std::vector<InstanceView> views = MakeInstanceViews(scene);
 
   // The tile loop writes every pixel of the rendered rows (misses too), so only the rows
   // outside them need a fill: allocating filled images costs as much as tracing the rays.
@@ -459,214 +699,26 @@ RenderOutput Renderer::Render(const Intrinsics& intrinsics, const Lighting& ligh
     output.incidence_cos.rowRange(rows).setTo(0);
     if (options.color) output.rgb.rowRange(rows).setTo(cv::Scalar(background[0], background[1], background[2]));
   }
-  // Blinn-Phong terms below 1e-4 (a fortieth of an 8-bit step) are skipped:
-  // specular * cos(n, h)^shininess >= 1e-4 needs cos(n, h) above this cutoff.
-  std::vector<double> specular_cutoff(scene.instance_count());
-  for (int instance = 0; instance < scene.instance_count(); ++instance) {
-    const Material& material = *views[instance].material;
-    specular_cutoff[instance] =
-        material.specular > 0.0 ? std::pow(std::min(1.0, 1e-4 / material.specular), 1.0 / material.shininess) : 1.0;
-  }
+  const std::vector<double> specular_cutoff = SpecularCutoffs(views);
   std::atomic<int64_t> rays{0};
   const bool reference = options.reference;
 
-  ForEachTile(0, row_begin, width, row_end, reference, impl_->arena, [&](int x0, int y0, int x1,
-                                                                        int y1) {
-    int64_t tile_rays = 0;
-    RayBlock block, shadow_block;
-    Hit hits[kLanes];
-    SurfacePoint surfaces[kLanes];
-    Eigen::Vector3d albedo[kLanes];
-    Eigen::Vector3d radiance[kLanes];
-    Eigen::Vector3d to_eye[kLanes];
-    double ray_length[kLanes];
-    bool occluded[kLanes];
-    for (int row = y0; row < y1; row += kBlockHeight) {
-      for (int column = x0; column < x1; column += kBlockWidth) {
-        tile_rays += MakeCameraRays(intrinsics, column, row, x1, y1, nullptr, nullptr, block);
-        Intersect(top, block, hits, reference);
-        bool any_hit = false;
-        for (int lane = 0; lane < kLanes; ++lane) {
-          if (!block.valid[lane]) continue;
-          if (hits[lane].instance < 0) {
-            const int r = block.row[lane], c = block.column[lane];
-            output.depth.at<float>(r, c) = 0.0f;
-            output.instance_ids.at<int>(r, c) = -1;
-            output.incidence_cos.at<float>(r, c) = 0.0f;
-            if (options.color) output.rgb.at<cv::Vec3f>(r, c) = background;
-            continue;
-          }
-          any_hit = true;
-          const Eigen::Vector3d ray(block.dir[0][lane], block.dir[1][lane], block.dir[2][lane]);
-          ray_length[lane] = ray.norm();
-          const InstanceView& view = views[hits[lane].instance];
-          surfaces[lane] = Surface(view, hits[lane], ray, options.color);
-          to_eye[lane] = -ray / ray_length[lane];
-          const int r = block.row[lane], c = block.column[lane];
-          output.depth.at<float>(r, c) = hits[lane].t;
-          output.instance_ids.at<int>(r, c) = hits[lane].instance;
-          output.incidence_cos.at<float>(r, c) =
-              static_cast<float>(surfaces[lane].geometric_normal.dot(to_eye[lane]));
-          if (options.color) {
-            albedo[lane] = Albedo(view, hits[lane]);
-            radiance[lane] = albedo[lane].cwiseProduct(lighting.ambient);
-          }
-        }
-        if (!options.color || !any_hit) continue;
-        for (size_t light = 0; light < lighting.lights.size(); ++light) {
-          const Eigen::Vector3d& l = to_light[light];
-          int shadow_active = 0;
-          for (int lane = 0; lane < kLanes; ++lane) {
-            shadow_block.valid[lane] = 0;
-            if (!block.valid[lane] || hits[lane].instance < 0) continue;
-            if (surfaces[lane].geometric_normal.dot(l) <= 0.0) continue;  // faces away
-            if (!options.shadows) {
-              shadow_block.valid[lane] = -1;
-              continue;
-            }
-            // Offset along the normal scaled with distance: float hit points carry ~1e-7
-            // relative error, and a too-small offset makes the surface shadow itself.
-            const double offset = 1e-4 * std::max(1.0, hits[lane].t * ray_length[lane]);
-            const Eigen::Vector3d origin =
-                surfaces[lane].point_in_cam + offset * surfaces[lane].geometric_normal;
-            for (int k = 0; k < 3; ++k) {
-              shadow_block.org[k][lane] = static_cast<float>(origin[k]);
-              shadow_block.dir[k][lane] = static_cast<float>(l[k]);
-            }
-            shadow_block.valid[lane] = -1;
-            ++shadow_active;
-          }
-          if (options.shadows && shadow_active > 0) {
-            tile_rays += shadow_active;
-            Occluded(top, shadow_block, occluded, reference);
-          } else {
-            for (bool& o : occluded) o = false;
-          }
-          for (int lane = 0; lane < kLanes; ++lane) {
-            if (!shadow_block.valid[lane] || occluded[lane]) continue;
-            const SurfacePoint& surface = surfaces[lane];
-            const Material& material = *views[hits[lane].instance].material;
-            const double diffuse = std::max(0.0, surface.normal.dot(l));
-            double specular = 0.0;
-            if (diffuse > 0.0 && material.specular > 0.0) {
-              const double cos_half = surface.normal.dot((l + to_eye[lane]).normalized());
-              if (cos_half > specular_cutoff[hits[lane].instance]) {
-                specular = material.specular * Power(cos_half, material.shininess);
-              }
-            }
-            radiance[lane] += (diffuse * albedo[lane] + Eigen::Vector3d::Constant(specular))
-                                  .cwiseProduct(lighting.lights[light].color);
-          }
-        }
-        for (int lane = 0; lane < kLanes; ++lane) {
-          if (!block.valid[lane] || hits[lane].instance < 0) continue;
-          output.rgb.at<cv::Vec3f>(block.row[lane], block.column[lane]) =
-              cv::Vec3f(static_cast<float>(radiance[lane].x()),
-                        static_cast<float>(radiance[lane].y()),
-                        static_cast<float>(radiance[lane].z()));
-        }
-      }
-    }
-    rays += tile_rays;
+  const ShadingContext context{intrinsics, top,      views,           to_light, lighting,
+                               options,    specular_cutoff, background, reference};
+  ForEachTile(0, row_begin, width, row_end, reference, impl_->arena, [&](int x0, int y0, int x1, int y1) {
+    rays += ShadeTile(context, x0, y0, x1, y1, output);
   });
 
   if (options.object_masks) {
     for (int instance = 0; instance < scene.instance_count(); ++instance) {
       const InstanceView& view = views[instance];
       if (view.obj_id <= 0 || !view.visible) continue;
-      ObjectRender object;
-      object.instance = instance;
-      object.obj_id = view.obj_id;
-      object.mask = cv::Mat(height, width, CV_8U, cv::Scalar(0));
-      object.mask_visib = cv::Mat(height, width, CV_8U, cv::Scalar(0));
-      // The object alone over bop_toolkit's canvas of 3x the image, limited to the projection
-      // of the mesh's bounding box clipped to the half-space in front of the camera (a convex
-      // polytope there projects into the hull of its vertices' projections). A box wholly
-      // behind the camera casts no ray at all.
-      int column_begin = -width, row_begin_canvas = -height;
-      int column_end = 2 * width, row_end_canvas = 2 * height;
-      const Eigen::AlignedBox3d box = BoundingBox(view.mesh->vertices);
-      Eigen::Vector3d corners[8];
-      for (int corner = 0; corner < 8; ++corner) {
-        corners[corner] =
-            view.rotation * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)) +
-            view.translation;
-      }
-      constexpr double kNearZ = 1e-9;
-      std::vector<Eigen::Vector3d> front;
-      for (int a = 0; a < 8; ++a) {
-        if (corners[a].z() > kNearZ) front.push_back(corners[a]);
-        for (int bit = 1; bit < 8; bit <<= 1) {  // the 12 edges join corners one bit apart
-          const int b = a | bit;
-          if (b == a) continue;
-          const double za = corners[a].z() - kNearZ, zb = corners[b].z() - kNearZ;
-          if ((za > 0) != (zb > 0)) {
-            front.push_back(corners[a] + za / (za - zb) * (corners[b] - corners[a]));
-          }
-        }
-      }
-      if (front.empty()) {
-        column_end = column_begin;  // nothing in front of the camera: an empty rectangle
-      } else {
-        double min_u = std::numeric_limits<double>::max(), min_v = min_u;
-        double max_u = std::numeric_limits<double>::lowest(), max_v = max_u;
-        for (const Eigen::Vector3d& point : front) {
-          const Eigen::Vector2d pixel = intrinsics.Project(
-              Eigen::Vector3d(point.x(), point.y(), std::max(point.z(), kNearZ)));
-          min_u = std::min(min_u, pixel.x());
-          max_u = std::max(max_u, pixel.x());
-          min_v = std::min(min_v, pixel.y());
-          max_v = std::max(max_v, pixel.y());
-        }
-        auto clamp = [](double value, int low, int high) {
-          return static_cast<int>(std::min<double>(std::max<double>(value, low), high));
-        };
-        column_begin = clamp(std::floor(min_u + 0.5) - 1, -width, 2 * width);
-        column_end = clamp(std::floor(max_u + 0.5) + 2, -width, 2 * width);
-        row_begin_canvas = clamp(std::floor(min_v + 0.5) - 1, -height, 2 * height);
-        row_end_canvas = clamp(std::floor(max_v + 0.5) + 2, -height, 2 * height);
-      }
+      const CanvasRect canvas = ObjectCanvas(view, intrinsics);
       const cv::Mat alone = impl_->ObjectDepth(
           scene.instance_mesh(instance), Rigid3d(view.rotation, view.translation), intrinsics,
-          column_begin, row_begin_canvas, column_end, row_end_canvas, reference, rays);
-      Box box_all, box_visib;
-      int count_all = 0, count_in_image = 0, count_valid = 0, count_visib = 0;
-      for (int r = 0; r < alone.rows; ++r) {
-        const int row = r + row_begin_canvas;
-        const float* depth_alone = alone.ptr<float>(r);
-        for (int c = 0; c < alone.cols; ++c) {
-          if (!(depth_alone[c] > 0.0f)) continue;
-          const int column = c + column_begin;
-          ++count_all;
-          box_all.Extend(column, row);
-          if (column < 0 || row < 0 || column >= width || row >= height) continue;
-          ++count_in_image;
-          object.mask.at<uint8_t>(row, column) = 255;
-          const float scene_depth = output.depth.at<float>(row, column);
-          if (scene_depth > 0.0f) ++count_valid;
-          // bop_toolkit's distances: depth times the length of the pixel's ray with z = 1.
-          const double x = (column - intrinsics.cx) / intrinsics.fx;
-          const double y = (row - intrinsics.cy) / intrinsics.fy;
-          const double ray_length = std::sqrt(1.0 + x * x + y * y);
-          const double difference =
-              (static_cast<double>(depth_alone[c]) - scene_depth) * ray_length;
-          if (difference <= options.visibility_delta_m || scene_depth == 0.0f) {
-            ++count_visib;
-            box_visib.Extend(column, row);
-            object.mask_visib.at<uint8_t>(row, column) = 255;
-          }
-        }
-      }
-      object.px_count_in_image = count_in_image;
-      object.info.px_count_all = count_all;
-      object.info.px_count_valid = count_valid;
-      object.info.px_count_visib = count_visib;
-      object.info.visib_fract = count_all > 0 ? static_cast<double>(count_visib) / count_all : 0.0;
-      if (count_visib > 0) {
-        object.info.bbox_obj = box_all.Bop();
-        object.info.bbox_visib = box_visib.Bop();
-      }
-      output.objects.push_back(std::move(object));
+          canvas.column_begin, canvas.row_begin, canvas.column_end, canvas.row_end, reference, rays);
+      output.objects.push_back(
+          MaskObject(instance, view.obj_id, alone, canvas, output.depth, intrinsics, options.visibility_delta_m));
     }
   }
   output.ray_count = rays.load();

@@ -68,18 +68,29 @@ bool MakeGrasp(const TableObject& object, const Rigid3d& base_from_table_object,
   return true;
 }
 
-}  // namespace
+/// Places `placed[index]` at a random free spot of the table (clear of the others by 5 cm) with
+/// a random yaw, trying up to `tries` spots; false when none was free.
+bool PlaceFree(size_t index, std::vector<TableObject>& placed, int tries, Rng& rng) {
+  for (int attempt = 0; attempt < tries; ++attempt) {
+    const Eigen::Vector2d position(rng.Uniform(0.38, 0.64), rng.Uniform(-0.22, 0.22));
+    bool clear = true;
+    for (size_t other = 0; other < placed.size(); ++other) {
+      if (other == index) continue;
+      if ((placed[other].position - position).norm() < placed[other].radius + placed[index].radius + 0.05) clear = false;
+    }
+    if (clear) {
+      placed[index].position = position;
+      placed[index].yaw = rng.Uniform(-M_PI / 2, M_PI / 2);
+      return true;
+    }
+  }
+  return false;
+}
 
-void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint64_t seed, AssetLibrary& assets,
-                      VideoBuild& build) {
-  const FrankaScript& franka = script.franka;
-  const std::string file = script.source.string();
-  SceneDescription& description = build.description;
-  const int frames = spec.frames > 0 ? spec.frames : franka.frames;
-  const double dt = 1.0 / script.frame_rate_hz;
-  Rng rng(seed);
-
-  // Objects: the video's own list, or a draw from the script's candidates.
+/// The video's objects (its own list, or a draw from the script's candidates), each placed on
+/// the table.
+std::vector<TableObject> PlaceTableObjects(const FrankaScript& franka, const VideoSpec& spec, const std::string& file,
+                                           AssetLibrary& assets, Rng& rng) {
   std::vector<std::string> names = spec.objects;
   if (names.empty()) {
     names = franka.objects;
@@ -88,10 +99,6 @@ void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint6
     names.resize(std::min<size_t>(names.size(), count));
   }
   if (names.size() > 4) throw InputError(file, "videos[].objects", "expected at most 4 objects on the table");
-
-  const double table_height = franka.table_height;
-  const Rigid3d world_from_base(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, table_height));
-  const Eigen::Vector3d table_centre(0.5, 0.0, table_height);
 
   std::vector<TableObject> objects;
   for (const std::string& name : names) {
@@ -102,37 +109,38 @@ void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint6
     object.radius = 0.5 * Eigen::Vector2d(object.box.sizes().x(), object.box.sizes().y()).norm();
     objects.push_back(object);
   }
-  auto place_free = [&](size_t index, std::vector<TableObject>& placed, int tries) {
-    for (int attempt = 0; attempt < tries; ++attempt) {
-      const Eigen::Vector2d position(rng.Uniform(0.38, 0.64), rng.Uniform(-0.22, 0.22));
-      bool clear = true;
-      for (size_t other = 0; other < placed.size(); ++other) {
-        if (other == index) continue;
-        if ((placed[other].position - position).norm() < placed[other].radius + placed[index].radius + 0.05) clear = false;
-      }
-      if (clear) {
-        placed[index].position = position;
-        placed[index].yaw = rng.Uniform(-M_PI / 2, M_PI / 2);
-        return true;
-      }
-    }
-    return false;
-  };
   // Unplaced objects wait far off the table, so that they block no spot.
   for (size_t i = 0; i < objects.size(); ++i) objects[i].position = Eigen::Vector2d(100.0 + 10.0 * i, 0.0);
   for (size_t i = 0; i < objects.size(); ++i) {
-    if (!place_free(i, objects, 500)) throw InputError(file, "franka.objects", "expected objects that fit on the table");
+    if (!PlaceFree(i, objects, 500, rng)) throw InputError(file, "franka.objects", "expected objects that fit on the table");
   }
+  return objects;
+}
 
-  // Object poses per frame start at rest on the table; the gripper's opening per frame.
-  std::vector<std::vector<Rigid3d>> world_from_objects(objects.size());
+/// Per frame: the arm's joints, the gripper's opening and every object's world pose.
+struct ArmMotion {
+  std::vector<std::vector<Rigid3d>> world_from_objects;  ///< per object, per frame
+  std::vector<PandaJoints> joints;
+  std::vector<double> opening;
+};
+
+/// Pick cycles: approach, descend, close, lift, carry, lower, open, retreat, return; objects
+/// start at rest on the table. Raises build.max_grasp_error to the largest miss of a grasp or
+/// a place.
+ArmMotion PlanPickCycles(const FrankaScript& franka, const std::vector<TableObject>& objects, int frames, double dt,
+                         const Rigid3d& world_from_base, Rng& rng, VideoBuild& build) {
+  const double table_height = franka.table_height;
+  ArmMotion motion;
+  std::vector<std::vector<Rigid3d>>& world_from_objects = motion.world_from_objects;
+  world_from_objects.resize(objects.size());
   for (size_t i = 0; i < objects.size(); ++i) {
     world_from_objects[i].assign(frames, TablePose(objects[i], table_height));
   }
-  std::vector<PandaJoints> joints(frames, PandaKinematics::ReadyJoints());
-  std::vector<double> opening(frames, PandaKinematics::kFingerMaxOpening);
+  motion.joints.assign(frames, PandaKinematics::ReadyJoints());
+  motion.opening.assign(frames, PandaKinematics::kFingerMaxOpening);
+  std::vector<PandaJoints>& joints = motion.joints;
+  std::vector<double>& opening = motion.opening;
 
-  // Pick cycles: approach, descend, close, lift, carry, lower, open, retreat, return.
   const Rigid3d ready_tcp = PandaKinematics::ToolCentrePoint(PandaKinematics::ReadyJoints());
   const int cycle_frames = static_cast<int>(franka.seconds_per_pick / dt);
   const int cycles = std::max(1, frames / std::max(cycle_frames, 1));
@@ -159,7 +167,7 @@ void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint6
     }
     TableObject moved = placed[target];
     placed.push_back(moved);  // keep the pick spot occupied
-    if (!place_free(placed.size() - 1, placed, 500)) break;
+    if (!PlaceFree(placed.size() - 1, placed, 500, rng)) break;
     TableObject destination = placed.back();
     destination.yaw = moved.yaw + rng.Uniform(-0.6, 0.6);
     Grasp place;
@@ -221,8 +229,16 @@ void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint6
       opening[later] = PandaKinematics::kFingerMaxOpening;
     }
   }
+  return motion;
+}
 
-  // Scene: floor, table, the arm (links, base, fingers), then the tracked objects.
+/// The scene: floor, table, the arm (links, base, fingers), then the tracked objects.
+void AddFrankaScene(const std::vector<TableObject>& objects, const ArmMotion& motion, int frames,
+                    const Rigid3d& world_from_base, const Eigen::Vector3d& table_centre, const std::string& file,
+                    AssetLibrary& assets, VideoBuild& build) {
+  SceneDescription& description = build.description;
+  const std::vector<PandaJoints>& joints = motion.joints;
+  const std::vector<double>& opening = motion.opening;
   AddSceneObject(description, assets.Get("lab_floor", file), 0, {Rigid3d()});
   AddSceneObject(description, assets.Get("table", file), 0, {Rigid3d(Eigen::Matrix3d::Identity(), table_centre)});
   const std::vector<Asset> links = MakePandaLinks();
@@ -244,10 +260,13 @@ void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint6
   AddSceneObject(description, finger, 0, right_finger);
   for (size_t i = 0; i < objects.size(); ++i) {
     AddSceneObject(description, assets.Get(objects[i].name, file), CatalogueObjectId(objects[i].name),
-                   world_from_objects[i]);
+                   motion.world_from_objects[i]);
   }
+}
 
-  // The camera orbits the table centre through an arc, at a drawn height and radius.
+/// The camera orbits the table centre through an arc, at a drawn height and radius.
+void OrbitCamera(const FrankaScript& franka, int frames, const Eigen::Vector3d& table_centre, Rng& rng,
+                 SceneDescription& description) {
   const double height = rng.Uniform(franka.camera_height.low, franka.camera_height.high);
   const double radius = rng.Uniform(franka.camera_radius.low, franka.camera_radius.high);
   const double arc = rng.Uniform(franka.camera_arc_deg.low, franka.camera_arc_deg.high) * M_PI / 180.0;
@@ -261,6 +280,24 @@ void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint6
     const Eigen::Vector3d eye = table_centre + Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), 0.0);
     description.world_from_cam[f] = LookAt(Eigen::Vector3d(eye.x(), eye.y(), height), table_centre + Eigen::Vector3d(0, 0, 0.08));
   }
+}
+
+}  // namespace
+
+void BuildFrankaVideo(const ScenarioScript& script, const VideoSpec& spec, uint64_t seed, AssetLibrary& assets,
+                      VideoBuild& build) {
+  const FrankaScript& franka = script.franka;
+  const std::string file = script.source.string();
+  const int frames = spec.frames > 0 ? spec.frames : franka.frames;
+  const double dt = 1.0 / script.frame_rate_hz;
+  Rng rng(seed);
+  const Rigid3d world_from_base(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, franka.table_height));
+  const Eigen::Vector3d table_centre(0.5, 0.0, franka.table_height);
+
+  const std::vector<TableObject> objects = PlaceTableObjects(franka, spec, file, assets, rng);
+  const ArmMotion motion = PlanPickCycles(franka, objects, frames, dt, world_from_base, rng, build);
+  AddFrankaScene(objects, motion, frames, world_from_base, table_centre, file, assets, build);
+  OrbitCamera(franka, frames, table_centre, rng, build.description);
 }
 
 }  // namespace rrbench

@@ -38,6 +38,227 @@ float ObservedDepth(const cv::Mat& depth, int x, int y) {
   return depth.at<float>(y, x);
 }
 
+/// Smoothed step of ICG: probability that a segment at signed distance x (segments, outward
+/// positive) from the contour is foreground, for the function_length segments of a line.
+std::vector<double> SmoothedStepForeground(const PoseRefinerOptions& options) {
+  const int function_length = options.function_length;
+  std::vector<double> step_foreground(function_length);
+  for (int m = 0; m < function_length; ++m) {
+    const double x = m - 0.5 * (function_length - 1);
+    step_foreground[m] = 0.5 - options.step_amplitude * std::tanh(x / (2.0 * options.step_slope));
+  }
+  return step_foreground;
+}
+
+/// Region correspondences of the view's contour points at `pose` on pyramid `level`, appended to
+/// `lines`; returns the sum of |target offset| (pixels) over them.
+double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const ModelView& view, int level,
+                                 const std::vector<double>& step_foreground,
+                                 const PoseRefinerOptions& options, const ColorHistograms& histograms,
+                                 std::vector<LineCorrespondence>* lines) {
+  const Intrinsics& k = frame.intrinsics;
+  const int function_length = options.function_length;
+  const int distribution_length = options.distribution_length;
+  const int segments = function_length + distribution_length - 1;
+  std::vector<double> segment_foreground(segments);
+  std::vector<double> likelihood(distribution_length);
+  double offset_sum = 0.0;
+  const int scale = options.region_scales[level];
+  const double sigma = options.region_sigmas[level];
+  const Eigen::Vector3d camera_in_obj = pose.Inverse().translation;
+  for (size_t i = 0; i < view.contour_points.size(); ++i) {
+    if (!view.IsSilhouetteFrom(i, camera_in_obj)) continue;
+    const Eigen::Vector3d point_in_cam = pose * view.contour_points[i];
+    if (point_in_cam.z() <= 0.0) continue;
+    const Eigen::Vector2d center = k.Project(point_in_cam);
+    Eigen::Vector2d normal =
+        ProjectionJacobian(k, point_in_cam) * (pose.rotation * view.contour_normals[i]);
+    if (normal.norm() < 1e-9) continue;
+    normal.normalize();
+    const float observed =
+        ObservedDepth(frame.depth, RoundToPixel(center.x()), RoundToPixel(center.y()));
+    if (observed > 0.0f && observed < point_in_cam.z() - options.occlusion_threshold) continue;
+    bool inside = true;
+    for (int s = 0; s < segments && inside; ++s) {
+      double log_f = 0.0, log_b = 0.0;
+      const double segment_offset = (s - 0.5 * (segments - 1)) * scale;
+      for (int m = 0; m < scale; ++m) {
+        const Eigen::Vector2d p = center + (segment_offset + m - 0.5 * (scale - 1)) * normal;
+        const int x = RoundToPixel(p.x()), y = RoundToPixel(p.y());
+        if (x < 0 || y < 0 || x >= frame.rgb.cols || y >= frame.rgb.rows) {
+          inside = false;
+          break;
+        }
+        const cv::Vec3b& color = frame.rgb.at<cv::Vec3b>(y, x);
+        log_f += histograms.LogForeground(color);
+        log_b += histograms.LogBackground(color);
+      }
+      segment_foreground[s] = 1.0 / (1.0 + std::exp(std::clamp(log_b - log_f, -50.0, 50.0)));
+    }
+    if (!inside) continue;
+    // Each factor lies in [0.5 - a, 0.5 + a] (a < 0.5), so the products of function_length
+    // factors stay far from underflow and need no logarithms.
+    for (int j = 0; j < distribution_length; ++j) {
+      double product = 1.0;
+      for (int m = 0; m < function_length; ++m) {
+        const double hf = step_foreground[m], pf = segment_foreground[j + m];
+        product *= hf * pf + (1.0 - hf) * (1.0 - pf);
+      }
+      likelihood[j] = product;
+    }
+    double total = 0.0, mean = 0.0, second = 0.0;
+    for (int j = 0; j < distribution_length; ++j) {
+      const double p = likelihood[j];
+      const double c = j - 0.5 * (distribution_length - 1);
+      total += p;
+      mean += p * c;
+      second += p * c * c;
+    }
+    mean /= total;
+    const double variance = std::max(second / total - mean * mean, 1.0 / 12.0);
+    LineCorrespondence line;
+    line.point_in_obj = view.contour_points[i];
+    line.center_px = center;
+    line.normal_px = normal;
+    line.target_px = mean * scale;
+    line.variance_px = variance * scale * scale + sigma * sigma;
+    offset_sum += std::abs(line.target_px);
+    lines->push_back(line);
+  }
+  return offset_sum;
+}
+
+/// Depth correspondences of the view's surface points at `pose` on pyramid `level`: the closest
+/// observed point in a window around each projection, appended to `points`. Returns how many
+/// surface points face the camera inside the image (the inlier fraction's denominator).
+int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const ModelView& view, int level,
+                             const PoseRefinerOptions& options, std::vector<DepthCorrespondence>* points) {
+  const Intrinsics& k = frame.intrinsics;
+  const cv::Mat& depth = frame.depth;
+  int points_in_view = 0;
+  const double window = options.depth_windows[level];
+  for (size_t i = 0; i < view.surface_points.size(); ++i) {
+    const Eigen::Vector3d point_in_cam = pose * view.surface_points[i];
+    if (point_in_cam.z() <= 0.0) continue;
+    const Eigen::Vector3d normal_in_cam = pose.rotation * view.surface_normals[i];
+    if (normal_in_cam.dot(point_in_cam) >= 0.0) continue;
+    const Eigen::Vector2d pixel = k.Project(point_in_cam);
+    const int cx = RoundToPixel(pixel.x()), cy = RoundToPixel(pixel.y());
+    if (cx < 0 || cy < 0 || cx >= k.width || cy >= k.height) continue;
+    ++points_in_view;
+    const float center_depth = ObservedDepth(depth, cx, cy);
+    if (center_depth > 0.0f && center_depth < point_in_cam.z() - options.occlusion_threshold) {
+      continue;
+    }
+    const double radius_px = window * k.fx / point_in_cam.z();
+    const int steps = std::clamp(static_cast<int>(window / options.depth_stride), 0, 7);
+    const double stride_px = steps > 0 ? std::max(1.0, radius_px / steps) : 1.0;
+    double best_distance = window * window;
+    Eigen::Vector3d best;
+    bool found = false;
+    for (int dy = -steps; dy <= steps; ++dy) {
+      for (int dx = -steps; dx <= steps; ++dx) {
+        const int x = RoundToPixel(cx + dx * stride_px), y = RoundToPixel(cy + dy * stride_px);
+        if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
+        const double z = depth.at<float>(y, x);
+        if (z <= 0.0) continue;
+        const double ox = (x - k.cx) * z / k.fx - point_in_cam.x();
+        const double oy = (y - k.cy) * z / k.fy - point_in_cam.y();
+        const double oz = z - point_in_cam.z();
+        const double distance = ox * ox + oy * oy + oz * oz;
+        if (distance < best_distance) {
+          best_distance = distance;
+          best = k.BackProject(Eigen::Vector2d(x, y), z);
+          found = true;
+        }
+      }
+    }
+    if (!found) continue;
+    points->push_back({view.surface_points[i], view.surface_normals[i], best});
+  }
+  return points_in_view;
+}
+
+/// What the Gauss-Newton updates of one iteration report.
+struct SolveOutcome {
+  bool rejected = false;  ///< a step was not finite or too large; `pose` holds the last good one
+  double residual_change_region = 0.0;  ///< summed weighted-RMS change of the residuals, px
+  double residual_change_depth = 0.0;   ///< likewise, metres
+  double weighted_square = 0.0;  ///< of the last update: sum of robust weight * depth residual^2
+  double weight_sum = 0.0;       ///< of the last update: sum of robust weights
+  int inliers = 0;               ///< of the last update: depth residuals inside the Tukey bound
+};
+
+/// Gauss-Newton with Tikhonov regularisation on pyramid `level`, the correspondences held fixed:
+/// options.update_iterations steps applied to `pose`.
+SolveOutcome SolveGaussNewton(const Intrinsics& k, const std::vector<LineCorrespondence>& lines,
+                              const std::vector<DepthCorrespondence>& points, int level,
+                              const PoseRefinerOptions& options, double diameter, Rigid3d* pose_inout) {
+  Rigid3d& pose = *pose_inout;
+  SolveOutcome outcome;
+  const double depth_sigma = options.depth_sigmas[level];
+  const double tukey = options.tukey_factor * depth_sigma;
+  for (int update = 0; update < options.update_iterations; ++update) {
+    Matrix6d hessian = Matrix6d::Zero();
+    Matrix6d region_hessian = Matrix6d::Zero();
+    Vector6d gradient = Vector6d::Zero();
+    double region_weights = 0.0;
+    outcome.weighted_square = outcome.weight_sum = 0.0;
+    outcome.inliers = 0;
+    for (const LineCorrespondence& line : lines) {
+      if ((pose * line.point_in_obj).z() <= 0.0) continue;
+      Vector6d jacobian;
+      const double residual = RegionResidual(k, pose, line.point_in_obj, line.center_px,
+                                             line.normal_px, line.target_px, &jacobian);
+      const double weight = 1.0 / line.variance_px;
+      region_hessian.noalias() += weight * jacobian * jacobian.transpose();
+      gradient.noalias() += weight * residual * jacobian;
+      region_weights += weight;
+    }
+    hessian = region_hessian;
+    const Rigid3d obj_from_cam = pose.Inverse();
+    double depth_weights = 0.0;
+    for (const DepthCorrespondence& point : points) {
+      Vector6d jacobian;
+      const double residual = DepthResidual(obj_from_cam, point.point_in_obj, point.normal_in_obj,
+                                            point.observed_in_cam, &jacobian);
+      if (std::abs(residual) >= tukey) continue;
+      const double u = residual / tukey;
+      const double robust = (1.0 - u * u) * (1.0 - u * u);
+      const double weight = robust / (depth_sigma * depth_sigma);
+      hessian.noalias() += weight * jacobian * jacobian.transpose();
+      gradient.noalias() += weight * residual * jacobian;
+      depth_weights += weight;
+      outcome.weighted_square += robust * residual * residual;
+      outcome.weight_sum += robust;
+      ++outcome.inliers;
+    }
+    const Matrix6d depth_hessian = hessian - region_hessian;
+    for (int i = 0; i < 3; ++i) {
+      hessian(i, i) += options.tikhonov_rotation;
+      hessian(i + 3, i + 3) += options.tikhonov_translation;
+    }
+    const Vector6d step = -hessian.ldlt().solve(gradient);
+    if (!step.allFinite() || step.head<3>().norm() > options.max_step_rotation ||
+        step.tail<3>().norm() > options.max_step_diameters * diameter) {
+      outcome.rejected = true;
+      break;
+    }
+    pose = ApplyStep(pose, step);
+    // How much the step changes the residuals (weighted RMS): small when the objective has
+    // settled, even while the pose drifts along a direction nothing observes (the rotation
+    // of a symmetric object about its axis).
+    const double region_change =
+        region_weights > 0.0 ? std::sqrt(step.dot(region_hessian * step) / region_weights) : 0.0;
+    const double depth_change =
+        depth_weights > 0.0 ? std::sqrt(step.dot(depth_hessian * step) / depth_weights) : 0.0;
+    if (update == 0) outcome.residual_change_region = outcome.residual_change_depth = 0.0;
+    outcome.residual_change_region += region_change;
+    outcome.residual_change_depth += depth_change;
+  }
+  return outcome;
+}
+
 }  // namespace
 
 void PoseRefinerOptions::Check(const std::string& source) const {
@@ -201,28 +422,14 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
   result.cam_from_obj = initial_cam_from_obj;
   result.stage_ms = {{"view_lookup", 0.0}, {"correspondence_region", 0.0},
                      {"correspondence_depth", 0.0}, {"solve", 0.0}};
-  const Intrinsics& k = frame.intrinsics;
-  const cv::Mat& depth = frame.depth;
   const bool use_region = options_.use_region && histograms_.initialized() && !frame.rgb.empty();
-  const bool use_depth = options_.use_depth && !depth.empty();
+  const bool use_depth = options_.use_depth && !frame.depth.empty();
   const int levels = static_cast<int>(options_.region_scales.size());
-  const int function_length = options_.function_length;
-  const int distribution_length = options_.distribution_length;
-  const int segments = function_length + distribution_length - 1;
-
-  // Smoothed step of ICG: probability that a segment at signed distance x (segments, outward
-  // positive) from the contour is foreground.
-  std::vector<double> step_foreground(function_length);
-  for (int m = 0; m < function_length; ++m) {
-    const double x = m - 0.5 * (function_length - 1);
-    step_foreground[m] = 0.5 - options_.step_amplitude * std::tanh(x / (2.0 * options_.step_slope));
-  }
+  const std::vector<double> step_foreground = SmoothedStepForeground(options_);
 
   Rigid3d pose = initial_cam_from_obj;
   std::vector<LineCorrespondence> lines;
   std::vector<DepthCorrespondence> points;
-  std::vector<double> segment_foreground(segments);
-  std::vector<double> likelihood(distribution_length);
   const int total_iterations = levels + options_.max_final_iterations;
   for (int iteration = 0; iteration < total_iterations; ++iteration) {
     const int level = std::min(iteration, levels - 1);
@@ -235,122 +442,19 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     result.view_index = view_index;
     result.stage_ms["view_lookup"] += MillisecondsSince(start);
 
-    // Region correspondences.
     start = TimingClock::now();
     lines.clear();
     double offset_sum = 0.0;
     if (use_region) {
-      const int scale = options_.region_scales[level];
-      const double sigma = options_.region_sigmas[level];
-      const Eigen::Vector3d camera_in_obj = pose.Inverse().translation;
-      for (size_t i = 0; i < view.contour_points.size(); ++i) {
-        if (!view.IsSilhouetteFrom(i, camera_in_obj)) continue;
-        const Eigen::Vector3d point_in_cam = pose * view.contour_points[i];
-        if (point_in_cam.z() <= 0.0) continue;
-        const Eigen::Vector2d center = k.Project(point_in_cam);
-        Eigen::Vector2d normal =
-            ProjectionJacobian(k, point_in_cam) * (pose.rotation * view.contour_normals[i]);
-        if (normal.norm() < 1e-9) continue;
-        normal.normalize();
-        const float observed =
-            ObservedDepth(depth, RoundToPixel(center.x()), RoundToPixel(center.y()));
-        if (observed > 0.0f && observed < point_in_cam.z() - options_.occlusion_threshold) continue;
-        bool inside = true;
-        for (int s = 0; s < segments && inside; ++s) {
-          double log_f = 0.0, log_b = 0.0;
-          const double segment_offset = (s - 0.5 * (segments - 1)) * scale;
-          for (int m = 0; m < scale; ++m) {
-            const Eigen::Vector2d p = center + (segment_offset + m - 0.5 * (scale - 1)) * normal;
-            const int x = RoundToPixel(p.x()), y = RoundToPixel(p.y());
-            if (x < 0 || y < 0 || x >= frame.rgb.cols || y >= frame.rgb.rows) {
-              inside = false;
-              break;
-            }
-            const cv::Vec3b& color = frame.rgb.at<cv::Vec3b>(y, x);
-            log_f += histograms_.LogForeground(color);
-            log_b += histograms_.LogBackground(color);
-          }
-          segment_foreground[s] = 1.0 / (1.0 + std::exp(std::clamp(log_b - log_f, -50.0, 50.0)));
-        }
-        if (!inside) continue;
-        // Each factor lies in [0.5 - a, 0.5 + a] (a < 0.5), so the products of function_length
-        // factors stay far from underflow and need no logarithms.
-        for (int j = 0; j < distribution_length; ++j) {
-          double product = 1.0;
-          for (int m = 0; m < function_length; ++m) {
-            const double hf = step_foreground[m], pf = segment_foreground[j + m];
-            product *= hf * pf + (1.0 - hf) * (1.0 - pf);
-          }
-          likelihood[j] = product;
-        }
-        double total = 0.0, mean = 0.0, second = 0.0;
-        for (int j = 0; j < distribution_length; ++j) {
-          const double p = likelihood[j];
-          const double c = j - 0.5 * (distribution_length - 1);
-          total += p;
-          mean += p * c;
-          second += p * c * c;
-        }
-        mean /= total;
-        const double variance = std::max(second / total - mean * mean, 1.0 / 12.0);
-        LineCorrespondence line;
-        line.point_in_obj = view.contour_points[i];
-        line.center_px = center;
-        line.normal_px = normal;
-        line.target_px = mean * scale;
-        line.variance_px = variance * scale * scale + sigma * sigma;
-        offset_sum += std::abs(line.target_px);
-        lines.push_back(line);
-      }
+      offset_sum = FindRegionCorrespondences(frame, pose, view, level, step_foreground, options_,
+                                             histograms_, &lines);
     }
     result.stage_ms["correspondence_region"] += MillisecondsSince(start);
 
-    // Depth correspondences: closest observed point in a window around the projection.
     start = TimingClock::now();
     points.clear();
     int points_in_view = 0;
-    if (use_depth) {
-      const double window = options_.depth_windows[level];
-      for (size_t i = 0; i < view.surface_points.size(); ++i) {
-        const Eigen::Vector3d point_in_cam = pose * view.surface_points[i];
-        if (point_in_cam.z() <= 0.0) continue;
-        const Eigen::Vector3d normal_in_cam = pose.rotation * view.surface_normals[i];
-        if (normal_in_cam.dot(point_in_cam) >= 0.0) continue;
-        const Eigen::Vector2d pixel = k.Project(point_in_cam);
-        const int cx = RoundToPixel(pixel.x()), cy = RoundToPixel(pixel.y());
-        if (cx < 0 || cy < 0 || cx >= k.width || cy >= k.height) continue;
-        ++points_in_view;
-        const float center_depth = ObservedDepth(depth, cx, cy);
-        if (center_depth > 0.0f && center_depth < point_in_cam.z() - options_.occlusion_threshold) {
-          continue;
-        }
-        const double radius_px = window * k.fx / point_in_cam.z();
-        const int steps = std::clamp(static_cast<int>(window / options_.depth_stride), 0, 7);
-        const double stride_px = steps > 0 ? std::max(1.0, radius_px / steps) : 1.0;
-        double best_distance = window * window;
-        Eigen::Vector3d best;
-        bool found = false;
-        for (int dy = -steps; dy <= steps; ++dy) {
-          for (int dx = -steps; dx <= steps; ++dx) {
-            const int x = RoundToPixel(cx + dx * stride_px), y = RoundToPixel(cy + dy * stride_px);
-            if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
-            const double z = depth.at<float>(y, x);
-            if (z <= 0.0) continue;
-            const double ox = (x - k.cx) * z / k.fx - point_in_cam.x();
-            const double oy = (y - k.cy) * z / k.fy - point_in_cam.y();
-            const double oz = z - point_in_cam.z();
-            const double distance = ox * ox + oy * oy + oz * oz;
-            if (distance < best_distance) {
-              best_distance = distance;
-              best = k.BackProject(Eigen::Vector2d(x, y), z);
-              found = true;
-            }
-          }
-        }
-        if (!found) continue;
-        points.push_back({view.surface_points[i], view.surface_normals[i], best});
-      }
-    }
+    if (use_depth) points_in_view = FindDepthCorrespondences(frame, pose, view, level, options_, &points);
     result.stage_ms["correspondence_depth"] += MillisecondsSince(start);
 
     if (lines.empty() && points.empty()) {
@@ -358,80 +462,16 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
       break;
     }
 
-    // Gauss-Newton with Tikhonov regularisation, the correspondences held fixed.
     start = TimingClock::now();
-    const double depth_sigma = options_.depth_sigmas[level];
-    const double tukey = options_.tukey_factor * depth_sigma;
-    bool rejected = false;
-    double residual_change_region = 0.0, residual_change_depth = 0.0;
-    double weighted_square = 0.0, weight_sum = 0.0;
-    int inliers = 0;
-    for (int update = 0; update < options_.update_iterations; ++update) {
-      Matrix6d hessian = Matrix6d::Zero();
-      Matrix6d region_hessian = Matrix6d::Zero();
-      Vector6d gradient = Vector6d::Zero();
-      double region_weights = 0.0;
-      weighted_square = weight_sum = 0.0;
-      inliers = 0;
-      for (const LineCorrespondence& line : lines) {
-        if ((pose * line.point_in_obj).z() <= 0.0) continue;
-        Vector6d jacobian;
-        const double residual = RegionResidual(k, pose, line.point_in_obj, line.center_px,
-                                               line.normal_px, line.target_px, &jacobian);
-        const double weight = 1.0 / line.variance_px;
-        region_hessian.noalias() += weight * jacobian * jacobian.transpose();
-        gradient.noalias() += weight * residual * jacobian;
-        region_weights += weight;
-      }
-      hessian = region_hessian;
-      const Rigid3d obj_from_cam = pose.Inverse();
-      double depth_weights = 0.0;
-      for (const DepthCorrespondence& point : points) {
-        Vector6d jacobian;
-        const double residual = DepthResidual(obj_from_cam, point.point_in_obj, point.normal_in_obj,
-                                              point.observed_in_cam, &jacobian);
-        if (std::abs(residual) >= tukey) continue;
-        const double u = residual / tukey;
-        const double robust = (1.0 - u * u) * (1.0 - u * u);
-        const double weight = robust / (depth_sigma * depth_sigma);
-        hessian.noalias() += weight * jacobian * jacobian.transpose();
-        gradient.noalias() += weight * residual * jacobian;
-        depth_weights += weight;
-        weighted_square += robust * residual * residual;
-        weight_sum += robust;
-        ++inliers;
-      }
-      const Matrix6d depth_hessian = hessian - region_hessian;
-      for (int i = 0; i < 3; ++i) {
-        hessian(i, i) += options_.tikhonov_rotation;
-        hessian(i + 3, i + 3) += options_.tikhonov_translation;
-      }
-      const Vector6d step = -hessian.ldlt().solve(gradient);
-      if (!step.allFinite() || step.head<3>().norm() > options_.max_step_rotation ||
-          step.tail<3>().norm() > options_.max_step_diameters * diameter_) {
-        rejected = true;
-        break;
-      }
-      pose = ApplyStep(pose, step);
-      // How much the step changes the residuals (weighted RMS): small when the objective has
-      // settled, even while the pose drifts along a direction nothing observes (the rotation
-      // of a symmetric object about its axis).
-      const double region_change =
-          region_weights > 0.0 ? std::sqrt(step.dot(region_hessian * step) / region_weights) : 0.0;
-      const double depth_change =
-          depth_weights > 0.0 ? std::sqrt(step.dot(depth_hessian * step) / depth_weights) : 0.0;
-      if (update == 0) residual_change_region = residual_change_depth = 0.0;
-      residual_change_region += region_change;
-      residual_change_depth += depth_change;
-    }
+    const SolveOutcome solve = SolveGaussNewton(frame.intrinsics, lines, points, level, options_, diameter_, &pose);
     result.stage_ms["solve"] += MillisecondsSince(start);
     result.iterations = iteration + 1;
     result.region_lines = static_cast<int>(lines.size());
     result.depth_points = static_cast<int>(points.size());
     result.region_mean_offset_px = lines.empty() ? 0.0 : offset_sum / lines.size();
-    result.depth_rms_m = weight_sum > 0.0 ? std::sqrt(weighted_square / weight_sum) : 0.0;
-    result.depth_inlier_fraction = points_in_view > 0 ? double(inliers) / points_in_view : 0.0;
-    if (rejected) {
+    result.depth_rms_m = solve.weight_sum > 0.0 ? std::sqrt(solve.weighted_square / solve.weight_sum) : 0.0;
+    result.depth_inlier_fraction = points_in_view > 0 ? double(solve.inliers) / points_in_view : 0.0;
+    if (solve.rejected) {
       result.failure = "step too large";
       break;
     }
@@ -442,8 +482,8 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
       const double moved_translation = (pose.translation - pose_before.translation).norm();
       const bool pose_settled = moved_rotation < options_.converged_rotation &&
                                 moved_translation < options_.converged_translation;
-      const bool residuals_settled = residual_change_region < options_.converged_region_px &&
-                                     residual_change_depth < options_.converged_translation;
+      const bool residuals_settled = solve.residual_change_region < options_.converged_region_px &&
+                                     solve.residual_change_depth < options_.converged_translation;
       if (pose_settled || residuals_settled) {
         result.converged = true;
         break;

@@ -76,6 +76,184 @@ void UpsampleInto(const cv::Mat& grid, const cv::Rect& window, double scale, cv:
   }
 }
 
+/// The grid Propagate classifies: the search window (the predicted render's crop grown by the
+/// margin, clipped to the image) at a resolution that brings the object to about
+/// target_size_px, with the predicted mask and depth sampled onto it.
+struct PropagationGrid {
+  cv::Rect window;  ///< full-resolution pixels; empty when the crop misses the image
+  double scale = 1.0;  ///< grid cells per full-resolution pixel
+  int width = 0, height = 0;
+  std::vector<int> frame_x, frame_y;  ///< grid column / row -> frame pixel column / row
+  cv::Mat prior_mask;       ///< CV_8U, 255 where the predicted mask covers the cell
+  cv::Mat reference_depth;  ///< CV_32F, the predicted depth there, 0 elsewhere
+  float prior_near = 1e30f, prior_far = 0.0f;  ///< the predicted depth's range; far 0 = none
+};
+
+PropagationGrid MakePropagationGrid(const cv::Rect& image, const MaskRender& predicted, int margin,
+                                    const ColorDepthSegmenterOptions& options) {
+  PropagationGrid grid;
+  const double predicted_scale = predicted.scale;
+  // Object size from the predicted mask's bounding box, in full-resolution pixels.
+  const cv::Rect predicted_box = cv::boundingRect(predicted.mask);
+  const double object_px = std::max(predicted_box.width, predicted_box.height) / predicted_scale;
+  const cv::Rect crop = predicted.FullResolutionRoi();
+  const cv::Rect window =
+      cv::Rect(crop.x - margin, crop.y - margin, crop.width + 2 * margin, crop.height + 2 * margin) & image;
+  grid.window = window;
+  if (window.area() == 0) return grid;
+  double scale = std::clamp(options.target_size_px / std::max(object_px, 1.0), options.min_scale,
+                            options.max_scale);
+  scale = std::min(scale, options.max_grid_px / static_cast<double>(std::max(window.width, window.height)));
+  grid.scale = scale;
+  const int grid_width = std::max(1, static_cast<int>(std::ceil(window.width * scale - 1e-9)));
+  const int grid_height = std::max(1, static_cast<int>(std::ceil(window.height * scale - 1e-9)));
+  grid.width = grid_width;
+  grid.height = grid_height;
+
+  // Grid cell -> frame pixel and -> cell of the predicted render.
+  std::vector<int> predicted_x(grid_width), predicted_y(grid_height);
+  grid.frame_x.resize(grid_width);
+  grid.frame_y.resize(grid_height);
+  auto predicted_cell = [&](int origin, int i, int roi_origin, int roi_size) {
+    const double u = origin + (i + 0.5) / scale - 0.5;
+    const int cell = static_cast<int>(std::floor((u + 0.5) * predicted_scale)) - roi_origin;
+    return cell >= 0 && cell < roi_size ? cell : -1;
+  };
+  for (int i = 0; i < grid_width; ++i) {
+    grid.frame_x[i] = GridToPixel(window.x, i, scale, image.width);
+    predicted_x[i] = predicted_cell(window.x, i, predicted.roi_scaled.x, predicted.roi_scaled.width);
+  }
+  for (int j = 0; j < grid_height; ++j) {
+    grid.frame_y[j] = GridToPixel(window.y, j, scale, image.height);
+    predicted_y[j] = predicted_cell(window.y, j, predicted.roi_scaled.y, predicted.roi_scaled.height);
+  }
+  grid.prior_mask = cv::Mat(grid_height, grid_width, CV_8U, cv::Scalar(0));
+  grid.reference_depth = cv::Mat(grid_height, grid_width, CV_32F, cv::Scalar(0.0f));
+  for (int j = 0; j < grid_height; ++j) {
+    if (predicted_y[j] < 0) continue;
+    const uchar* pm = predicted.mask.ptr<uchar>(predicted_y[j]);
+    const float* pd = predicted.depth.ptr<float>(predicted_y[j]);
+    uchar* m = grid.prior_mask.ptr<uchar>(j);
+    float* z = grid.reference_depth.ptr<float>(j);
+    for (int i = 0; i < grid_width; ++i) {
+      const int c = predicted_x[i];
+      if (c < 0 || !pm[c]) continue;
+      m[i] = 255;
+      z[i] = pd[c];
+      grid.prior_near = std::min(grid.prior_near, pd[c]);
+      grid.prior_far = std::max(grid.prior_far, pd[c]);
+    }
+  }
+  return grid;
+}
+
+/// Per grid cell: the flat-prior posterior (for H_t), the colour log-odds, and the foreground
+/// decision of the full posterior (colour odds x depth likelihood x shape prior, 255 = object).
+struct GridScores {
+  cv::Mat observation;  ///< CV_32F
+  cv::Mat log_odds;     ///< CV_32F
+  cv::Mat foreground;   ///< CV_8U
+};
+
+GridScores ScoreGrid(const Frame& frame, const PropagationGrid& grid, int margin, const ColorHistograms& bins,
+                     const std::vector<float>& colour_odds, const std::vector<float>& colour_log_odds,
+                     const ColorDepthSegmenterOptions& options, double diameter) {
+  const int grid_width = grid.width, grid_height = grid.height;
+  // Signed distance to the predicted mask, grid px (positive outside).
+  cv::Mat outside_distance, inside_distance, outside_mask;
+  cv::bitwise_not(grid.prior_mask, outside_mask);
+  cv::distanceTransform(outside_mask, outside_distance, cv::DIST_L2, cv::DIST_MASK_3);
+  cv::distanceTransform(grid.prior_mask, inside_distance, cv::DIST_L2, cv::DIST_MASK_3);
+
+  const float clamp_low = static_cast<float>(options.posterior_clamp), clamp_high = 1.0f - clamp_low;
+  const float sigma = static_cast<float>(std::max(options.depth_sigma_min, options.depth_sigma_diameter * diameter));
+  const float inverse_two_sigma2 = 1.0f / (2.0f * sigma * sigma);
+  const float peak = static_cast<float>(options.depth_peak_ratio);
+  const float floor_ratio = static_cast<float>(options.depth_floor_ratio);
+  const float occluder = static_cast<float>(options.occluder_margin);
+  const float amplitude = static_cast<float>(options.shape_amplitude);
+  const float width = static_cast<float>(options.shape_width_px + options.shape_width_per_margin * margin * grid.scale);
+  const float inverse_two_width = 1.0f / (2.0f * width);
+  const bool has_depth = !frame.depth.empty();
+  const float prior_near = grid.prior_near, prior_far = grid.prior_far;
+
+  GridScores scores;
+  scores.observation.create(grid_height, grid_width, CV_32F);
+  scores.log_odds.create(grid_height, grid_width, CV_32F);
+  scores.foreground.create(grid_height, grid_width, CV_8U);
+  for (int j = 0; j < grid_height; ++j) {
+    const cv::Vec3b* rgb = frame.rgb.ptr<cv::Vec3b>(grid.frame_y[j]);
+    const float* depth = has_depth ? frame.depth.ptr<float>(grid.frame_y[j]) : nullptr;
+    const float* z_ref = grid.reference_depth.ptr<float>(j);
+    const float* outside = outside_distance.ptr<float>(j);
+    const float* inside = inside_distance.ptr<float>(j);
+    float* o_out = scores.observation.ptr<float>(j);
+    float* l_out = scores.log_odds.ptr<float>(j);
+    uchar* fg = scores.foreground.ptr<uchar>(j);
+    for (int i = 0; i < grid_width; ++i) {
+      const int x = grid.frame_x[i];
+      const int bin = bins.Bin(rgb[x]);
+      float ratio = colour_odds[bin];
+      l_out[i] = colour_log_odds[bin];
+      bool occluded = false;
+      const float d = depth ? depth[x] : 0.0f;
+      if (d > 0.0f) {
+        // Where the prediction has depth, compare with it; elsewhere with its depth range.
+        float offset;
+        if (z_ref[i] > 0.0f) {
+          offset = d - z_ref[i];
+          occluded = offset < -occluder;
+        } else {
+          offset = d < prior_near ? d - prior_near : (d > prior_far ? d - prior_far : 0.0f);
+          occluded = offset < -occluder;
+        }
+        ratio *= floor_ratio + (peak - floor_ratio) * std::exp(-offset * offset * inverse_two_sigma2);
+      }
+      const float sd = outside[i] > 0.0f ? outside[i] - 0.5f : 0.5f - inside[i];
+      const float prior = 0.5f - amplitude * std::tanh(sd * inverse_two_width);
+      const float odds = prior / (1.0f - prior) * ratio;
+      const float p = std::clamp(odds / (1.0f + odds), clamp_low, clamp_high);
+      o_out[i] = std::clamp(ratio / (1.0f + ratio), clamp_low, clamp_high);
+      fg[i] = (!occluded && p > 0.5f) ? 255 : 0;
+    }
+  }
+  return scores;
+}
+
+/// Keeps the foreground components that overlap the predicted mask (clears the others in
+/// scores.foreground) and sums the binary entropy of the observation and the colour log-odds
+/// over the kept cells; returns their count.
+int KeepComponentsOnPrior(const cv::Mat& prior_mask, GridScores& scores, double* entropy_sum,
+                          double* log_odds_sum) {
+  cv::Mat labels;
+  const int label_count = cv::connectedComponents(scores.foreground, labels, 8, CV_32S);
+  std::vector<uchar> keep(label_count, 0);
+  for (int j = 0; j < labels.rows; ++j) {
+    const int* l = labels.ptr<int>(j);
+    const uchar* m = prior_mask.ptr<uchar>(j);
+    for (int i = 0; i < labels.cols; ++i) {
+      if (m[i] && l[i] > 0) keep[l[i]] = 1;
+    }
+  }
+  int kept = 0;
+  for (int j = 0; j < labels.rows; ++j) {
+    const int* l = labels.ptr<int>(j);
+    uchar* fg = scores.foreground.ptr<uchar>(j);
+    const float* o = scores.observation.ptr<float>(j);
+    const float* lo = scores.log_odds.ptr<float>(j);
+    for (int i = 0; i < labels.cols; ++i) {
+      if (!keep[l[i]]) {
+        fg[i] = 0;
+        continue;
+      }
+      *entropy_sum += BinaryEntropy(o[i]);
+      *log_odds_sum += lo[i];
+      ++kept;
+    }
+  }
+  return kept;
+}
+
 }  // namespace
 
 void ColorDepthSegmenterOptions::Check(const std::string& source) const {
@@ -287,181 +465,53 @@ Segmentation ColorDepthSegmenter::Propagate(const Frame& frame, const MaskRender
   result.mask = cv::Mat::zeros(frame.rgb.size(), CV_8U);
   if (predicted.empty()) return result;
   const cv::Rect image(0, 0, frame.rgb.cols, frame.rgb.rows);
-  const double predicted_scale = predicted.scale;
-
-  // Object size from the predicted mask's bounding box, in full-resolution pixels.
-  const cv::Rect predicted_box = cv::boundingRect(predicted.mask);
-  const double object_px = std::max(predicted_box.width, predicted_box.height) / predicted_scale;
   const int margin = std::max(0, static_cast<int>(std::ceil(search_margin_px)));
-  const cv::Rect crop = predicted.FullResolutionRoi();
-  const cv::Rect window =
-      cv::Rect(crop.x - margin, crop.y - margin, crop.width + 2 * margin, crop.height + 2 * margin) & image;
-  result.roi = window;
-  if (window.area() == 0) return result;
-  double scale = std::clamp(options_.target_size_px / std::max(object_px, 1.0), options_.min_scale,
-                            options_.max_scale);
-  scale = std::min(scale, options_.max_grid_px / static_cast<double>(std::max(window.width, window.height)));
-  const int grid_width = std::max(1, static_cast<int>(std::ceil(window.width * scale - 1e-9)));
-  const int grid_height = std::max(1, static_cast<int>(std::ceil(window.height * scale - 1e-9)));
+  const PropagationGrid grid = MakePropagationGrid(image, predicted, margin, options_);
+  result.roi = grid.window;
+  if (grid.window.area() == 0) return result;
+  if (grid.prior_far <= 0.0f) return result;  // the prediction does not reach the window's grid
 
-  // Grid cell -> frame pixel and -> cell of the predicted render.
-  std::vector<int> frame_x(grid_width), predicted_x(grid_width), frame_y(grid_height), predicted_y(grid_height);
-  auto predicted_cell = [&](int origin, int i, int roi_origin, int roi_size) {
-    const double u = origin + (i + 0.5) / scale - 0.5;
-    const int cell = static_cast<int>(std::floor((u + 0.5) * predicted_scale)) - roi_origin;
-    return cell >= 0 && cell < roi_size ? cell : -1;
-  };
-  for (int i = 0; i < grid_width; ++i) {
-    frame_x[i] = GridToPixel(window.x, i, scale, image.width);
-    predicted_x[i] = predicted_cell(window.x, i, predicted.roi_scaled.x, predicted.roi_scaled.width);
-  }
-  for (int j = 0; j < grid_height; ++j) {
-    frame_y[j] = GridToPixel(window.y, j, scale, image.height);
-    predicted_y[j] = predicted_cell(window.y, j, predicted.roi_scaled.y, predicted.roi_scaled.height);
-  }
-  cv::Mat prior_mask(grid_height, grid_width, CV_8U, cv::Scalar(0));
-  cv::Mat reference_depth(grid_height, grid_width, CV_32F, cv::Scalar(0.0f));
-  float prior_near = 1e30f, prior_far = 0.0f;
-  for (int j = 0; j < grid_height; ++j) {
-    if (predicted_y[j] < 0) continue;
-    const uchar* pm = predicted.mask.ptr<uchar>(predicted_y[j]);
-    const float* pd = predicted.depth.ptr<float>(predicted_y[j]);
-    uchar* m = prior_mask.ptr<uchar>(j);
-    float* z = reference_depth.ptr<float>(j);
-    for (int i = 0; i < grid_width; ++i) {
-      const int c = predicted_x[i];
-      if (c < 0 || !pm[c]) continue;
-      m[i] = 255;
-      z[i] = pd[c];
-      prior_near = std::min(prior_near, pd[c]);
-      prior_far = std::max(prior_far, pd[c]);
-    }
-  }
-  if (prior_far <= 0.0f) return result;  // the prediction does not reach the window's grid
-
-  // Signed distance to the predicted mask, grid px (positive outside).
-  cv::Mat outside_distance, inside_distance, outside_mask;
-  cv::bitwise_not(prior_mask, outside_mask);
-  cv::distanceTransform(outside_mask, outside_distance, cv::DIST_L2, cv::DIST_MASK_3);
-  cv::distanceTransform(prior_mask, inside_distance, cv::DIST_L2, cv::DIST_MASK_3);
-
-  // Colour odds h_f / h_b: short-term foreground blended with the nearest keyframe's.
   const int keyframe = NearestKeyframe(predicted_view_in_obj);
   keyframes_[keyframe].last_used = ++clock_;
-  const float clamp_low = static_cast<float>(options_.posterior_clamp), clamp_high = 1.0f - clamp_low;
-  const float max_odds = clamp_high / clamp_low;
-  if (odds_version_ != memory_version_ || odds_keyframe_ != keyframe) {
-    const int bins = short_term_.bin_count();
-    colour_odds_.resize(bins);
-    colour_log_odds_.resize(bins);
-    const float w = static_cast<float>(options_.short_term_weight);
-    const std::vector<float>& key = keyframes_[keyframe].foreground;
-    std::vector<float> foreground(bins), background(bins);
-    for (int b = 0; b < bins; ++b) {
-      foreground[b] = w * short_term_.foreground(b) + (1.0f - w) * key[b];
-      background[b] = short_term_.background(b);
-    }
-    if (options_.smooth_histograms) {
-      foreground = SmoothHistogram(foreground, options_.bins_per_channel);
-      background = SmoothHistogram(background, options_.bins_per_channel);
-    }
-    for (int b = 0; b < bins; ++b) {
-      const float f = foreground[b] + kHistogramFloor;
-      const float g = background[b] + kHistogramFloor;
-      colour_odds_[b] = std::clamp(f / g, 1.0f / max_odds, max_odds);
-      colour_log_odds_[b] = std::log(colour_odds_[b]);
-    }
-    odds_version_ = memory_version_;
-    odds_keyframe_ = keyframe;
-  }
+  RefreshColourOdds(keyframe);
+  GridScores scores = ScoreGrid(frame, grid, margin, short_term_, colour_odds_, colour_log_odds_, options_, diameter_);
 
-  const float sigma = static_cast<float>(std::max(options_.depth_sigma_min, options_.depth_sigma_diameter * diameter_));
-  const float inverse_two_sigma2 = 1.0f / (2.0f * sigma * sigma);
-  const float peak = static_cast<float>(options_.depth_peak_ratio);
-  const float floor_ratio = static_cast<float>(options_.depth_floor_ratio);
-  const float occluder = static_cast<float>(options_.occluder_margin);
-  const float amplitude = static_cast<float>(options_.shape_amplitude);
-  const float width = static_cast<float>(options_.shape_width_px + options_.shape_width_per_margin * margin * scale);
-  const float inverse_two_width = 1.0f / (2.0f * width);
-  const bool has_depth = !frame.depth.empty();
-
-  cv::Mat posterior(grid_height, grid_width, CV_32F);
-  cv::Mat observation(grid_height, grid_width, CV_32F);  // flat-prior posterior, for H_t
-  cv::Mat log_odds(grid_height, grid_width, CV_32F);
-  cv::Mat foreground(grid_height, grid_width, CV_8U);
-  for (int j = 0; j < grid_height; ++j) {
-    const cv::Vec3b* rgb = frame.rgb.ptr<cv::Vec3b>(frame_y[j]);
-    const float* depth = has_depth ? frame.depth.ptr<float>(frame_y[j]) : nullptr;
-    const float* z_ref = reference_depth.ptr<float>(j);
-    const float* outside = outside_distance.ptr<float>(j);
-    const float* inside = inside_distance.ptr<float>(j);
-    float* p_out = posterior.ptr<float>(j);
-    float* o_out = observation.ptr<float>(j);
-    float* l_out = log_odds.ptr<float>(j);
-    uchar* fg = foreground.ptr<uchar>(j);
-    for (int i = 0; i < grid_width; ++i) {
-      const int x = frame_x[i];
-      const int bin = short_term_.Bin(rgb[x]);
-      float ratio = colour_odds_[bin];
-      l_out[i] = colour_log_odds_[bin];
-      bool occluded = false;
-      const float d = depth ? depth[x] : 0.0f;
-      if (d > 0.0f) {
-        // Where the prediction has depth, compare with it; elsewhere with its depth range.
-        float offset;
-        if (z_ref[i] > 0.0f) {
-          offset = d - z_ref[i];
-          occluded = offset < -occluder;
-        } else {
-          offset = d < prior_near ? d - prior_near : (d > prior_far ? d - prior_far : 0.0f);
-          occluded = offset < -occluder;
-        }
-        ratio *= floor_ratio + (peak - floor_ratio) * std::exp(-offset * offset * inverse_two_sigma2);
-      }
-      const float sd = outside[i] > 0.0f ? outside[i] - 0.5f : 0.5f - inside[i];
-      const float prior = 0.5f - amplitude * std::tanh(sd * inverse_two_width);
-      const float odds = prior / (1.0f - prior) * ratio;
-      const float p = std::clamp(odds / (1.0f + odds), clamp_low, clamp_high);
-      p_out[i] = occluded ? clamp_low : p;
-      o_out[i] = std::clamp(ratio / (1.0f + ratio), clamp_low, clamp_high);
-      fg[i] = (!occluded && p > 0.5f) ? 255 : 0;
-    }
-  }
-
-  // Keep the components that overlap the predicted mask.
-  cv::Mat labels;
-  const int label_count = cv::connectedComponents(foreground, labels, 8, CV_32S);
-  std::vector<uchar> keep(label_count, 0);
-  for (int j = 0; j < grid_height; ++j) {
-    const int* l = labels.ptr<int>(j);
-    const uchar* m = prior_mask.ptr<uchar>(j);
-    for (int i = 0; i < grid_width; ++i) {
-      if (m[i] && l[i] > 0) keep[l[i]] = 1;
-    }
-  }
   double entropy_sum = 0.0, log_odds_sum = 0.0;
-  int kept = 0;
-  for (int j = 0; j < grid_height; ++j) {
-    const int* l = labels.ptr<int>(j);
-    uchar* fg = foreground.ptr<uchar>(j);
-    const float* o = observation.ptr<float>(j);
-    const float* lo = log_odds.ptr<float>(j);
-    for (int i = 0; i < grid_width; ++i) {
-      if (!keep[l[i]]) {
-        fg[i] = 0;
-        continue;
-      }
-      entropy_sum += BinaryEntropy(o[i]);
-      log_odds_sum += lo[i];
-      ++kept;
-    }
-  }
+  const int kept = KeepComponentsOnPrior(grid.prior_mask, scores, &entropy_sum, &log_odds_sum);
   if (kept == 0) return result;
-  UpsampleInto(foreground, window, scale, result.mask);
-  result.area = cv::countNonZero(result.mask(window));
+  UpsampleInto(scores.foreground, grid.window, grid.scale, result.mask);
+  result.area = cv::countNonZero(result.mask(grid.window));
   result.entropy = entropy_sum / kept;
   result.likelihood = log_odds_sum / kept;
   return result;
+}
+
+void ColorDepthSegmenter::RefreshColourOdds(int keyframe) {
+  if (odds_version_ == memory_version_ && odds_keyframe_ == keyframe) return;
+  const float clamp_low = static_cast<float>(options_.posterior_clamp), clamp_high = 1.0f - clamp_low;
+  const float max_odds = clamp_high / clamp_low;
+  const int bins = short_term_.bin_count();
+  colour_odds_.resize(bins);
+  colour_log_odds_.resize(bins);
+  const float w = static_cast<float>(options_.short_term_weight);
+  const std::vector<float>& key = keyframes_[keyframe].foreground;
+  std::vector<float> foreground(bins), background(bins);
+  for (int b = 0; b < bins; ++b) {
+    foreground[b] = w * short_term_.foreground(b) + (1.0f - w) * key[b];
+    background[b] = short_term_.background(b);
+  }
+  if (options_.smooth_histograms) {
+    foreground = SmoothHistogram(foreground, options_.bins_per_channel);
+    background = SmoothHistogram(background, options_.bins_per_channel);
+  }
+  for (int b = 0; b < bins; ++b) {
+    const float f = foreground[b] + kHistogramFloor;
+    const float g = background[b] + kHistogramFloor;
+    colour_odds_[b] = std::clamp(f / g, 1.0f / max_odds, max_odds);
+    colour_log_odds_[b] = std::log(colour_odds_[b]);
+  }
+  odds_version_ = memory_version_;
+  odds_keyframe_ = keyframe;
 }
 
 std::vector<Segmentation> ColorDepthSegmenter::Search(const Frame& frame, int max_candidates) {

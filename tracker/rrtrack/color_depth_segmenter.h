@@ -122,6 +122,9 @@ class ColorDepthSegmenter : public Segmenter {
   int NearestKeyframe(const Eigen::Vector3d& view_in_obj) const;
   void UpdateGlobalBackground(const cv::Mat& bgr, const cv::Rect& excluded, double rate);
   std::vector<float> ForegroundHistogram(const cv::Mat& bgr, const cv::Mat& mask, const cv::Mat& depth) const;
+  /// Recomputes colour_odds_ (h_f / h_b: short-term foreground blended with the keyframe's) when
+  /// the memory or the keyframe changed since the last call.
+  void RefreshColourOdds(int keyframe);
 
   ColorDepthSegmenterOptions options_;
   double diameter_;

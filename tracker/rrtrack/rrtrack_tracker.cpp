@@ -497,6 +497,7 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   return result;
 }
 
+// About 130 lines: its split into named stages comes with the recovery-funnel work (issue 10 leaves it whole).
 TrackResult RRTrackTracker::Recover(const Frame& frame) {
   TrackResult result;
   const double tau_track = Threshold(precision_, options_.precision_track);

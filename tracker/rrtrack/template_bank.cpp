@@ -129,37 +129,48 @@ Eigen::Matrix3d ViewpointCompensation(const Intrinsics& intrinsics, const Eigen:
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray).toRotationMatrix();
 }
 
-Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
-                             const Intrinsics& intrinsics, const TemplateBankOptions& options) {
-  if (mask.type() != CV_8U || mask.cols != intrinsics.width || mask.rows != intrinsics.height) {
-    throw std::invalid_argument("ComputeDescriptor: expected a CV_8U mask of the intrinsics' size");
-  }
-  const bool has_depth = !depth.empty();
-  if (has_depth && (depth.type() != CV_32F || depth.size() != mask.size())) {
-    throw std::invalid_argument("ComputeDescriptor: expected CV_32F depth of the mask's size");
-  }
-  const cv::Rect box = cv::boundingRect(mask);
-  if (box.area() == 0) return Descriptor();
+namespace {
 
-  // The crop: the bounding square about the box centre (image coordinates), padded.
+/// The descriptor's crop of a mask and depth image: the bounding square about the mask box's
+/// centre (image coordinates), padded, resampled to crop_size x crop_size by area-style
+/// sampling of nearest source pixels on a samples x samples grid per crop pixel.
+struct DescriptorCrop {
+  int size = 0;             ///< crop pixels per side
+  Eigen::Vector2d center;   ///< image pixels
+  double side = 0.0;        ///< image pixels
+  int samples = 1;          ///< source samples per crop pixel and axis
+  float inverse_samples = 1.0f;     ///< 1 / samples^2
+  std::vector<float> coverage;      ///< per crop pixel: fraction of samples in the mask
+  std::vector<float> depth_sum;     ///< per crop pixel: sum of the measured mask samples' depths
+  std::vector<int> depth_count;     ///< per crop pixel: how many mask samples have depth
+};
+
+DescriptorCrop ResampleCrop(const cv::Mat& mask, const cv::Mat& depth, const cv::Rect& box,
+                            const TemplateBankOptions& options) {
+  DescriptorCrop crop;
   const int size = options.crop_size;
-  const Eigen::Vector2d center = RectCentre(box);
-  const double side = std::max(box.width, box.height) * (1.0 + 2.0 * options.crop_padding);
+  crop.size = size;
+  crop.center = RectCentre(box);
+  const Eigen::Vector2d center = crop.center;
+  crop.side = std::max(box.width, box.height) * (1.0 + 2.0 * options.crop_padding);
+  const double side = crop.side;
   const double step = side / size;  // image pixels per crop pixel
   const int samples = std::clamp(static_cast<int>(std::ceil(step)), 1, kMaxSamplesPerAxis);
+  crop.samples = samples;
   const double sample_step = step / samples;
 
-  // Area-style resampling by nearest source pixels on a samples x samples grid per crop pixel:
-  // mask coverage, and the mean depth of the measured mask pixels.
   const int pixels = size * size;
-  std::vector<float> coverage(pixels, 0.0f), depth_sum(pixels, 0.0f);
-  std::vector<int> depth_count(pixels, 0);
+  crop.coverage.assign(pixels, 0.0f);
+  crop.depth_sum.assign(pixels, 0.0f);
+  crop.depth_count.assign(pixels, 0);
   std::vector<int> sample_columns(size * samples);
   for (int i = 0; i < size * samples; ++i) {
     const double u = center.x() - 0.5 * side + (i + 0.5) * sample_step;
     sample_columns[i] = static_cast<int>(std::floor(u + 0.5));
   }
   const float inverse_samples = 1.0f / static_cast<float>(samples * samples);
+  crop.inverse_samples = inverse_samples;
+  const bool has_depth = !depth.empty();
   for (int row = 0; row < size; ++row) {
     for (int sub_row = 0; sub_row < samples; ++sub_row) {
       const double v = center.y() - 0.5 * side + (row * samples + sub_row + 0.5) * sample_step;
@@ -172,54 +183,79 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
         for (int sub_column = 0; sub_column < samples; ++sub_column) {
           const int x = sample_columns[column * samples + sub_column];
           if (x < 0 || x >= mask.cols || !mask_row[x]) continue;
-          coverage[index] += inverse_samples;
+          crop.coverage[index] += inverse_samples;
           if (depth_row && depth_row[x] > 0.0f) {
-            depth_sum[index] += depth_row[x];
-            ++depth_count[index];
+            crop.depth_sum[index] += depth_row[x];
+            ++crop.depth_count[index];
           }
         }
       }
     }
   }
+  return crop;
+}
 
-  // Measured crop pixels as points in the compensated frame, whose z axis is the ray through
-  // the crop centre: an off-axis view then reads like the same view on the axis. Only crop
-  // pixels wholly inside the mask and mostly measured: depth sensors corrupt the silhouette's
-  // outer ring (flying pixels, the background read across the edge).
+/// The crop's measured pixels as points in the compensated frame, and the scale they fix.
+struct CropPoints {
+  std::vector<Eigen::Vector3d> points;  ///< per crop pixel, metres; zero where not valid
+  std::vector<char> valid;              ///< per crop pixel
+  double median_range = 0.0;            ///< median z of the points before outlier rejection
+  double crop_metres = 0.0;             ///< the crop's side at the median range
+  double pixel_metres = 0.0;            ///< one crop pixel there
+};
+
+/// Measured crop pixels as points in the compensated frame, whose z axis is the ray through
+/// the crop centre: an off-axis view then reads like the same view on the axis. Only crop
+/// pixels wholly inside the mask and mostly measured: depth sensors corrupt the silhouette's
+/// outer ring (flying pixels, the background read across the edge).
+CropPoints BackProjectCrop(const DescriptorCrop& crop, const Intrinsics& intrinsics) {
+  const int size = crop.size;
+  const int pixels = size * size;
+  const Eigen::Vector2d center = crop.center;
+  const double side = crop.side;
   const Eigen::Matrix3d compensation_t = ViewpointCompensation(intrinsics, center).transpose();
-  std::vector<Eigen::Vector3d> points(pixels, Eigen::Vector3d::Zero());
-  std::vector<char> valid(pixels, 0);
+  CropPoints result;
+  result.points.assign(pixels, Eigen::Vector3d::Zero());
+  result.valid.assign(pixels, 0);
   std::vector<double> ranges;
   ranges.reserve(pixels);
-  const int all_samples = samples * samples;
+  const int all_samples = crop.samples * crop.samples;
   for (int row = 0; row < size; ++row) {
     for (int column = 0; column < size; ++column) {
       const int index = row * size + column;
-      if (coverage[index] < 1.0f - 0.5f * inverse_samples || 2 * depth_count[index] < all_samples) continue;
+      if (crop.coverage[index] < 1.0f - 0.5f * crop.inverse_samples || 2 * crop.depth_count[index] < all_samples) {
+        continue;
+      }
       const Eigen::Vector2d pixel(center.x() + ((column + 0.5) / size - 0.5) * side,
                                   center.y() + ((row + 0.5) / size - 0.5) * side);
-      points[index] = compensation_t * intrinsics.BackProject(pixel, depth_sum[index] / depth_count[index]);
-      valid[index] = 1;
-      ranges.push_back(points[index].z());
+      result.points[index] =
+          compensation_t * intrinsics.BackProject(pixel, crop.depth_sum[index] / crop.depth_count[index]);
+      result.valid[index] = 1;
+      ranges.push_back(result.points[index].z());
     }
   }
-  double median_range = 0.0;
   if (!ranges.empty()) {
     std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2, ranges.end());
-    median_range = ranges[ranges.size() / 2];
+    result.median_range = ranges[ranges.size() / 2];
   }
   const double focal = 0.5 * (intrinsics.fx + intrinsics.fy);
-  const double crop_metres = side * median_range / focal;   // the crop's side at the median depth
-  const double pixel_metres = crop_metres / size;            // one crop pixel there
-  // Outliers: farther from the median than the object can reach, or off the local surface
-  // (the median of the 3 x 3 neighbourhood; a plane at up to 76 degrees passes).
+  result.crop_metres = side * result.median_range / focal;
+  result.pixel_metres = result.crop_metres / size;
+  return result;
+}
+
+/// Outliers leave `valid`: points farther from the median than the object can reach, or off the
+/// local surface (the median of the 3 x 3 neighbourhood; a plane at up to 76 degrees passes).
+void RejectCropOutliers(int size, CropPoints& crop_points) {
+  const std::vector<char>& valid = crop_points.valid;
+  const std::vector<Eigen::Vector3d>& points = crop_points.points;
   std::vector<char> inlier(valid);
   for (int row = 0; row < size; ++row) {
     for (int column = 0; column < size; ++column) {
       const int index = row * size + column;
       if (!valid[index]) continue;
       const double range = points[index].z();
-      if (std::abs(range - median_range) > kMaxRelief * crop_metres) {
+      if (std::abs(range - crop_points.median_range) > kMaxRelief * crop_points.crop_metres) {
         inlier[index] = 0;
         continue;
       }
@@ -231,11 +267,24 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
         }
       }
       std::nth_element(neighbourhood, neighbourhood + count / 2, neighbourhood + count);
-      if (std::abs(range - neighbourhood[count / 2]) > 4.0 * pixel_metres) inlier[index] = 0;
+      if (std::abs(range - neighbourhood[count / 2]) > 4.0 * crop_points.pixel_metres) inlier[index] = 0;
     }
   }
-  valid.swap(inlier);
+  crop_points.valid.swap(inlier);
+}
 
+/// The four blocks of the descriptor from the crop and its points, each normalised and
+/// weighted, the whole of unit length: pooled silhouette, contour orientation histograms,
+/// pooled relief, surface-normal histograms.
+Descriptor PoolDescriptor(const DescriptorCrop& crop, const CropPoints& crop_points,
+                          const TemplateBankOptions& options) {
+  const int size = crop.size;
+  const std::vector<float>& coverage = crop.coverage;
+  const std::vector<Eigen::Vector3d>& points = crop_points.points;
+  const std::vector<char>& valid = crop_points.valid;
+  const double median_range = crop_points.median_range;
+  const double crop_metres = crop_points.crop_metres;
+  const double pixel_metres = crop_points.pixel_metres;
   Descriptor descriptor = Descriptor::Zero(DescriptorSize(options));
   float* silhouette = descriptor.data();
   float* contour = silhouette + kPoolCells * kPoolCells;
@@ -306,6 +355,25 @@ Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
   const float norm = descriptor.norm();
   if (norm > 0.0f) descriptor /= norm;
   return descriptor;
+}
+
+}  // namespace
+
+Descriptor ComputeDescriptor(const cv::Mat& mask, const cv::Mat& depth,
+                             const Intrinsics& intrinsics, const TemplateBankOptions& options) {
+  if (mask.type() != CV_8U || mask.cols != intrinsics.width || mask.rows != intrinsics.height) {
+    throw std::invalid_argument("ComputeDescriptor: expected a CV_8U mask of the intrinsics' size");
+  }
+  const bool has_depth = !depth.empty();
+  if (has_depth && (depth.type() != CV_32F || depth.size() != mask.size())) {
+    throw std::invalid_argument("ComputeDescriptor: expected CV_32F depth of the mask's size");
+  }
+  const cv::Rect box = cv::boundingRect(mask);
+  if (box.area() == 0) return Descriptor();
+  const DescriptorCrop crop = ResampleCrop(mask, depth, box, options);
+  CropPoints points = BackProjectCrop(crop, intrinsics);
+  RejectCropOutliers(crop.size, points);
+  return PoolDescriptor(crop, points, options);
 }
 
 TemplateBank TemplateBank::BuildOffline(const Mesh& mesh, const Intrinsics& intrinsics,
