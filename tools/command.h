@@ -24,5 +24,9 @@ void AddBenchRenderSubcommand(CLI::App& bench, Action& run);
 void AddBenchRefineSubcommand(CLI::App& bench, Action& run);
 /// Registers `track` under the `bench` parent command.
 void AddBenchTrackSubcommand(CLI::App& bench, Action& run);
+/// Registers `segmenter` under the `bench` parent command.
+void AddBenchSegmenterSubcommand(CLI::App& bench, Action& run);
+/// Registers `templates` under the `bench` parent command.
+void AddBenchTemplatesSubcommand(CLI::App& bench, Action& run);
 
 }  // namespace rrbench::tools

@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   rrbench::tools::AddBenchMetricsSubcommand(*bench, run);
   rrbench::tools::AddBenchRefineSubcommand(*bench, run);
   rrbench::tools::AddBenchTrackSubcommand(*bench, run);
+  rrbench::tools::AddBenchSegmenterSubcommand(*bench, run);
+  rrbench::tools::AddBenchTemplatesSubcommand(*bench, run);
 
   try {
     app.parse(argc, argv);

@@ -204,5 +204,34 @@ TEST_CASE("rrbench bench track reports frame and module times per state and leav
   CHECK(scratch_left == 0);
 }
 
+TEST_CASE("rrbench bench segmenter and templates time RRTrack's parts on a benchmark's frames", "[bench_command]") {
+  testing::TemporaryDirectory directory;
+  const fs::path bench = directory.path() / "bench";
+  WriteTinyBenchmark(bench);
+  const testing::CommandOutput segmenter = RunRrbench("bench segmenter --bench " + Quote(bench) + " --json");
+  INFO(segmenter.err);
+  REQUIRE(segmenter.exit_code == 0);
+  const nlohmann::json segments = nlohmann::json::parse(segmenter.out);
+  CHECK(segments.at("setup").at("frames") == 5);  // the first image initialises the memory
+  CHECK(segments.at("measures").at("propagate_ms").at("count") == 5);
+  CHECK(segments.at("measures").at("propagate_ms").at("median").get<double>() > 0.0);
+  CHECK(segments.at("measures").at("propagate_iou").at("median").get<double>() > 0.5);
+  CHECK(segments.at("measures").at("search_ms").at("count") == 1);
+
+  const testing::CommandOutput templates = RunRrbench("bench templates --bench " + Quote(bench) +
+                                                      " --offline-n-divides 0 --offline-inplane-steps 4 --json");
+  INFO(templates.err);
+  REQUIRE(templates.exit_code == 0);
+  const nlohmann::json bank = nlohmann::json::parse(templates.out);
+  CHECK(bank.at("setup").at("objects") == 1);
+  CHECK(bank.at("setup").at("templates_per_object") == 12 * 4);
+  CHECK(bank.at("setup").at("frames") == 6);
+  CHECK(bank.at("measures").at("descriptor_ms").at("median").get<double>() > 0.0);
+  CHECK(bank.at("measures").at("build_offline_ms").at("count") == 1);
+
+  CHECK(RunRrbench("bench templates --bench " + Quote(bench) + " --offline-inplane-steps 0").exit_code == 2);
+  CHECK(RunRrbench("bench segmenter").exit_code != 0);  // --bench is required
+}
+
 }  // namespace
 }  // namespace rrbench

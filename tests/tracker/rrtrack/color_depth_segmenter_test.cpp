@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -370,107 +368,6 @@ TEST_CASE("ColorDepthSegmenterOptions reject unknown keys and bad values", "[col
   ColorDepthSegmenterOptions bad;
   bad.search_max_area_ratio = 0.1;
   CHECK_THROWS_AS(setup.Start(testing::RandomTestPose(rng), 1, bad), InputError);
-}
-
-// Not a test: timings on a 640x480 frame with a ~100 px object, one thread. Each Propagate
-// follows a WriteShortTerm, as in tracking, so it pays for rebuilding its colour lookup table.
-// Run with
-//   build/tests/rrbench_tracker_tests "[color_depth_segmenter_benchmark]"
-TEST_CASE("ColorDepthSegmenter timing", "[.][color_depth_segmenter_benchmark]") {
-  const TestAsset asset = testing::ProceduralAssets()[0];
-  Setup setup(asset, testing::TestIntrinsics(640, 480, 520.0));
-  Rng rng(2);
-  const Rigid3d pose(rng.UniformRotation(), {0.0, 0.0, 0.55});
-  ColorDepthSegmenter segmenter = setup.Start(pose, 1);
-  const Rigid3d next = testing::Perturb(pose, 5 * kDegree, 0.01, rng);
-  const TestView view = setup.scene.Render(next, setup.camera, Tof(), 2);
-  const MaskRender predicted = setup.renderer.Render(pose, setup.camera);
-  const cv::Rect box = cv::boundingRect(view.visible_mask);
-  const int size = std::max(box.width, box.height);
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  };
-  auto report = [](const char* what, std::vector<double> ms) {
-    std::sort(ms.begin(), ms.end());
-    std::printf("%-44s median %.3f ms, p10 %.3f, p90 %.3f\n", what, ms[ms.size() / 2], ms[ms.size() / 10],
-                ms[ms.size() * 9 / 10]);
-  };
-  std::printf("640x480 frame, object %dx%d px\n", box.width, box.height);
-  for (const double margin_fraction : {0.25, 0.5, 1.0}) {
-    std::vector<double> propagate, write;
-    double iou = 0.0;
-    for (int i = 0; i < 300; ++i) {
-      auto start = Clock::now();
-      const Segmentation s = segmenter.Propagate(view.frame, predicted, ViewInObj(pose), margin_fraction * size);
-      propagate.push_back(since(start));
-      start = Clock::now();
-      segmenter.WriteShortTerm(view.frame, s);
-      write.push_back(since(start));
-      iou = Iou(s.mask, view.visible_mask);
-    }
-    char what[64];
-    std::snprintf(what, sizeof(what), "Propagate, margin %.2f x size (IoU %.3f)", margin_fraction, iou);
-    report(what, propagate);
-    if (margin_fraction == 0.25) report("WriteShortTerm", write);
-    CHECK(iou > 0.7);
-  }
-  std::vector<double> search, write_long;
-  for (int i = 0; i < 100; ++i) {
-    auto start = Clock::now();
-    const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
-    search.push_back(since(start));
-    CHECK_FALSE(candidates.empty());
-    start = Clock::now();
-    segmenter.WriteLongTerm(view.frame, view.visible_mask, ViewInObj(next));
-    write_long.push_back(since(start));
-  }
-  report("Search (whole frame at 1/4)", search);
-  report("WriteLongTerm", write_long);
-}
-
-// Not a test: IoU statistics of Propagate and Search over many random poses, to see the margins
-// of the contracts above. Run with "[color_depth_segmenter_benchmark]".
-TEST_CASE("ColorDepthSegmenter accuracy statistics", "[.][color_depth_segmenter_benchmark]") {
-  // The wall 25 cm behind the object's centre (depth separates it) and 7 cm behind (it touches
-  // the box's corners: colour must separate it).
-  for (const double plane_gap : {0.25, 0.07}) {
-  std::printf("wall %.2f m behind the object's centre\n", plane_gap);
-  Rng rng(101);
-  for (const TestAsset& asset : testing::ProceduralAssets()) {
-    Setup setup(asset);
-    setup.plane_gap = plane_gap;
-    std::vector<double> exact_iou, off_iou, search_iou;
-    for (int trial = 0; trial < 40; ++trial) {
-      const Rigid3d start = testing::RandomTestPose(rng);
-      ColorDepthSegmenter segmenter = setup.Start(start, 1000 + trial);
-      const Rigid3d truth = testing::Perturb(start, 10 * kDegree, 0.02, rng);
-      const TestView view = setup.scene.Render(truth, setup.camera, Tof(), 2000 + trial, plane_gap);
-      const Rigid3d wrong = Offset(truth, 5 * kDegree, 0.01, rng);
-      exact_iou.push_back(Iou(segmenter.Propagate(view.frame, setup.renderer.Render(truth, setup.camera),
-                                                  ViewInObj(truth), 16.0).mask, view.visible_mask));
-      off_iou.push_back(Iou(segmenter.Propagate(view.frame, setup.renderer.Render(wrong, setup.camera),
-                                                ViewInObj(wrong), 16.0).mask, view.visible_mask));
-      const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
-      search_iou.push_back(candidates.empty() ? 0.0 : Iou(candidates[0].mask, view.visible_mask));
-      if (search_iou.back() < 0.5) {
-        std::fprintf(stderr, "  %s trial %d: Search gave %zu candidates:", asset.name.c_str(), trial, candidates.size());
-        for (const Segmentation& c : candidates) {
-          std::fprintf(stderr, " (area %d, IoU %.2f, likelihood %.2f)", c.area, Iou(c.mask, view.visible_mask), c.likelihood);
-        }
-        std::fprintf(stderr, ", visible area %d\n", cv::countNonZero(view.visible_mask));
-      }
-    }
-    auto summary = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      char text[96];
-      std::snprintf(text, sizeof(text), "min %.3f p10 %.3f median %.3f", v.front(), v[v.size() / 10], v[v.size() / 2]);
-      return std::string(text);
-    };
-    std::printf("%-13s exact %s | off 1cm/5deg %s | search %s\n", asset.name.c_str(), summary(exact_iou).c_str(),
-                summary(off_iou).c_str(), summary(search_iou).c_str());
-  }
-  }
 }
 
 }  // namespace

@@ -2,9 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "dataset/core/input_error.h"
@@ -341,94 +339,6 @@ TEST_CASE("Online anchors: retrieved first, replaced when near, oldest dropped w
   CHECK_THROWS_AS(bank.AddAnchor(Descriptor::Ones(n + 1), about_z(0.0)), std::invalid_argument);
   CHECK_THROWS_AS(bank.AddAnchor(random_descriptor(), 2.0 * Eigen::Matrix3d::Identity()),
                   std::invalid_argument);
-}
-
-// Benchmark, not a test: run with `rrbench_tracker_tests "[.template_bank_benchmark]"`.
-TEST_CASE("Template bank timings and retrieval accuracy", "[.template_bank_benchmark]") {
-  using Clock = std::chrono::steady_clock;
-  auto milliseconds = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
-  const Intrinsics k = testing::TestIntrinsics(320, 240, 300.0);
-  const TemplateBankOptions options;
-  const Mesh sphere = MakeUvSphere(0.05, 48, 24);
-  const Mesh& box = TexturedBox().mesh;
-  for (const Mesh* mesh : {&box, &sphere}) {
-    double best = 1e30;
-    for (int repeat = 0; repeat < 3; ++repeat) {
-      const auto start = Clock::now();
-      const TemplateBank bank = TemplateBank::BuildOffline(*mesh, k, options);
-      best = std::min(best, milliseconds(Clock::now() - start));
-    }
-    std::printf("BuildOffline: %zu triangles, %d templates: %.1f ms (best of 3)\n", mesh->triangles.size(),
-                162 * 12, best);
-  }
-  TestScene scene(TexturedBox());
-  const TemplateBank& bank = BoxBank();
-  Rng rng(99);
-  const int trials = 200;
-  const double threshold = 30.0 * M_PI / 180.0, strict = 15.0 * M_PI / 180.0;
-  int top1 = 0, top5 = 0, top5_uncompensated = 0, top5_strict = 0, top5_strict_uncompensated = 0;
-  double descriptor_ms = 0.0, topk_ms = 0.0;
-  std::vector<double> top1_errors;
-  for (int trial = 0; trial < trials; ++trial) {
-    const Eigen::Vector2d pixel(k.cx + rng.Uniform(-90.0, 90.0), k.cy + rng.Uniform(-50.0, 50.0));
-    const Rigid3d cam_from_obj(rng.UniformRotation(), k.BackProject(pixel, rng.Uniform(0.45, 0.6)));
-    const TestView view = scene.Render(cam_from_obj, k, Tof(), 1000 + trial);
-    auto start = Clock::now();
-    Descriptor query;
-    for (int repeat = 0; repeat < 10; ++repeat) query = ObservedDescriptor(view, options);
-    descriptor_ms += milliseconds(Clock::now() - start) / 10;
-    start = Clock::now();
-    const std::vector<TemplateMatch> matches = bank.TopK(query, 5);
-    topk_ms += milliseconds(Clock::now() - start);
-    const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskBoxCentre(view.visible_mask));
-    double best = M_PI, best_uncompensated = M_PI;
-    for (size_t i = 0; i < matches.size(); ++i) {
-      const double error = BoxRotationError(compensation * matches[i].rotation, cam_from_obj.rotation);
-      if (i == 0) top1_errors.push_back(error * 180.0 / M_PI);
-      best = std::min(best, error);
-      best_uncompensated =
-          std::min(best_uncompensated, BoxRotationError(matches[i].rotation, cam_from_obj.rotation));
-    }
-    top1 += top1_errors.back() < 30.0;
-    top5 += best < threshold;
-    top5_uncompensated += best_uncompensated < threshold;
-    top5_strict += best < strict;
-    top5_strict_uncompensated += best_uncompensated < strict;
-    if (best >= threshold) {
-      std::printf("  miss: top-1 similarity %.3f, top-1 error %.0f deg, best of 5 %.0f deg, %.0f px off axis\n",
-                  matches[0].similarity, top1_errors.back(), best * 180.0 / M_PI,
-                  (pixel - Eigen::Vector2d(k.cx, k.cy)).norm());
-    }
-  }
-  // Occlusion: the mask cut by a vertical edge from the left until `fraction` of it is gone.
-  for (const double fraction : {0.2, 0.4}) {
-    int found = 0;
-    Rng occlusion_rng(99);
-    for (int trial = 0; trial < trials; ++trial) {
-      const Eigen::Vector2d pixel(k.cx + occlusion_rng.Uniform(-90.0, 90.0), k.cy + occlusion_rng.Uniform(-50.0, 50.0));
-      const Rigid3d cam_from_obj(occlusion_rng.UniformRotation(), k.BackProject(pixel, occlusion_rng.Uniform(0.45, 0.6)));
-      TestView view = scene.Render(cam_from_obj, k, Tof(), 1000 + trial);
-      const int total = cv::countNonZero(view.visible_mask);
-      for (int column = 0; column < k.width && cv::countNonZero(view.visible_mask) > (1.0 - fraction) * total; ++column) {
-        view.visible_mask.col(column).setTo(0);
-      }
-      const Descriptor query = ObservedDescriptor(view, options);
-      const Eigen::Matrix3d compensation = ViewpointCompensation(k, MaskBoxCentre(view.visible_mask));
-      double best = M_PI;
-      for (const TemplateMatch& match : bank.TopK(query, 5)) {
-        best = std::min(best, BoxRotationError(compensation * match.rotation, cam_from_obj.rotation));
-      }
-      found += best < threshold;
-    }
-    std::printf("%.0f%% of the mask cut off: top-5 within 30 deg %d of %d\n", 100 * fraction, found, trials);
-  }
-  std::sort(top1_errors.begin(), top1_errors.end());
-  std::printf("ComputeDescriptor: %.3f ms mean; TopK(5) over %zu: %.3f ms mean\n", descriptor_ms / trials,
-              bank.size(), topk_ms / trials);
-  std::printf("%d tof views: top-1 within 30 deg %d, top-5 within 30 deg %d (uncompensated %d), "
-              "within 15 deg %d (uncompensated %d); top-1 error median %.1f deg, p90 %.1f deg\n",
-              trials, top1, top5, top5_uncompensated, top5_strict, top5_strict_uncompensated,
-              top1_errors[trials / 2], top1_errors[trials * 9 / 10]);
 }
 
 }  // namespace
