@@ -15,6 +15,7 @@
 #include "dataset/results_io.h"
 #include "dataset/sensor_model.h"
 #include "support/run_command.h"
+#include "support/tiny_benchmark.h"
 
 namespace rrbench {
 namespace {
@@ -23,60 +24,10 @@ namespace fs = std::filesystem;
 using testing::Quote;
 using testing::RunRrbench;
 
-// A one-family benchmark: a red box moving slowly in front of a wall, 6 rendered frames.
-void WriteTinyBenchmark(const fs::path& bench) {
-  const Mesh box = MakeBox({0.10, 0.07, 0.05});
-  WritePly(box, bench / "models" / "obj_000001.ply");
-  WriteModelsInfo({{1, ComputeModelInfo(box)}}, bench / "models");
-  EmbreeScene scene;
-  Material red;
-  red.albedo = {0.8, 0.15, 0.1};
-  const int object = scene.AddInstance(scene.AddMesh(box, "box"), 1, red);
-  const int wall = scene.AddInstance(scene.AddMesh(MakePlane(3, 3), "wall"), 0);
-  scene.SetPose(wall, Rigid3d(AxisAngleRotation(Eigen::Vector3d::UnitX(), M_PI), {0, 0, 0.8}));
-  Renderer renderer(scene);
-  const Intrinsics camera = Intrinsics::FromK((Eigen::Matrix3d() << 300, 0, 79.5, 0, 300, 59.5, 0, 0, 1).finished(), 160, 120);
-  const fs::path scene_dir = bench / "tiny" / "000001";
-  BopScene bop;
-  for (int image_id = 0; image_id < 6; ++image_id) {
-    const Rigid3d pose(AxisAngleRotation(Eigen::Vector3d(1, 2, 3).normalized(), 0.6 + 0.02 * image_id),
-                       Eigen::Vector3d(0.002 * image_id, 0.0, 0.5));
-    scene.SetPose(object, pose);
-    scene.Commit();
-    const RenderOutput output = renderer.Render(camera, Lighting{});
-    CameraInfo info;
-    info.intrinsics = camera;
-    bop.cameras[image_id] = info;
-    GtPose gt;
-    gt.obj_id = 1;
-    gt.cam_from_obj = pose;
-    bop.gt[image_id] = {gt};
-    WriteRgb(scene_dir, image_id, SimulateRgb(RgbParameters{}, output.rgb, 1));
-    WriteDepth(scene_dir, image_id, output.depth, 1.0);
-    WriteMask(scene_dir, image_id, 0, true, output.objects.at(0).mask_visib);
-    WriteMask(scene_dir, image_id, 0, false, output.objects.at(0).mask);
-  }
-  WriteBopSceneJson(bop, scene_dir);
-  SceneEpisodes episodes;
-  episodes.episodes = {{0, 1, 0, 0, 5}};
-  WriteSceneEpisodes(episodes, scene_dir);
-  BenchmarkInfo info;
-  info.preset = "tiny";
-  FamilyInfo family;
-  family.name = "tiny";
-  family.scene_ids = {1};
-  family.obj_ids = {1};
-  family.videos = 1;
-  family.episodes = 1;
-  info.families = {family};
-  info.objects[1] = {"red_box", "tiny"};
-  WriteBenchmarkInfo(info, bench);
-}
-
 TEST_CASE("rrbench track runs poseonly over every episode and writes its results", "[track_command]") {
   testing::TemporaryDirectory directory;
   const fs::path bench = directory.path() / "bench";
-  WriteTinyBenchmark(bench);
+  testing::WriteTinyBenchmark(bench);
   const fs::path config = directory.path() / "config.json";
   WriteJsonFile({{"type", "poseonly"}, {"viewpoint_model", {{"n_divides", 2}, {"image_size", 96}}}}, config);
   const fs::path out = directory.path() / "out";
@@ -175,7 +126,7 @@ TEST_CASE("rrbench bench track reports frame and module times per state and leav
           "[track_command]") {
   testing::TemporaryDirectory directory;
   const fs::path bench = directory.path() / "bench";
-  WriteTinyBenchmark(bench);
+  testing::WriteTinyBenchmark(bench);
   const fs::path config = directory.path() / "config.json";
   WriteJsonFile({{"type", "rrtrack"}, {"viewpoint_model", {{"n_divides", 1}, {"image_size", 64}}},
                  {"template_bank", {{"offline_n_divides", 0}, {"offline_inplane_steps", 4}}}},
