@@ -158,7 +158,7 @@ TEST_CASE("rrbench bench track reports frame and module times per state and leav
 TEST_CASE("rrbench bench segmenter and templates time RRTrack's parts on a benchmark's frames", "[bench_command]") {
   testing::TemporaryDirectory directory;
   const fs::path bench = directory.path() / "bench";
-  WriteTinyBenchmark(bench);
+  testing::WriteTinyBenchmark(bench);
   const testing::CommandOutput segmenter = RunRrbench("bench segmenter --bench " + Quote(bench) + " --json");
   INFO(segmenter.err);
   REQUIRE(segmenter.exit_code == 0);
