@@ -6,6 +6,7 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
 
@@ -419,7 +420,13 @@ ViewpointModel ViewpointModel::Build(const Mesh& mesh, const ViewpointModelOptio
     }
     model.views_.push_back(std::move(view));
   }
-  return model;
+  // The cache holds points and normals as floats. The built model is what a load of its cache
+  // reads, through the same bytes, so that tracking does not depend on whether the cache existed.
+  // (Rounding each coordinate through a float in place is not enough: GCC 12.2's -O2/-O3 SLP
+  // vectorizer drops that round trip for pairs of coordinates.)
+  std::optional<ViewpointModel> stored = Parse(model.Serialize(), model.mesh_hash_, options);
+  if (!stored) throw std::logic_error("ViewpointModel::Build: the model does not read back from its bytes");
+  return std::move(*stored);
 }
 
 int ViewpointModel::ClosestViewIndex(const Eigen::Vector3d& direction_in_obj) const {
@@ -442,7 +449,9 @@ bool ModelView::IsSilhouetteFrom(size_t i, const Eigen::Vector3d& camera_in_obj)
   return front.dot(to_camera) > 0.0 && contour_back_normals[i].dot(to_camera) <= 0.0;
 }
 
-void ViewpointModel::Save(const std::filesystem::path& path) const {
+void ViewpointModel::Save(const std::filesystem::path& path) const { WriteFileAtomically(path, Serialize()); }
+
+std::string ViewpointModel::Serialize() const {
   ByteWriter writer;
   for (char c : kMagic) writer.Put(c);
   writer.Put(kFormatVersion);
@@ -460,7 +469,7 @@ void ViewpointModel::Save(const std::filesystem::path& path) const {
     writer.PutVectors(view.surface_points);
     writer.PutVectors(view.surface_normals);
   }
-  WriteFileAtomically(path, writer.bytes());
+  return writer.bytes();
 }
 
 std::optional<ViewpointModel> ViewpointModel::Load(const std::filesystem::path& path,
@@ -474,6 +483,11 @@ std::optional<ViewpointModel> ViewpointModel::Load(const std::filesystem::path& 
   } catch (const InputError&) {
     return std::nullopt;
   }
+  return Parse(bytes, mesh_hash, options);
+}
+
+std::optional<ViewpointModel> ViewpointModel::Parse(const std::string& bytes, uint64_t mesh_hash,
+                                                    const ViewpointModelOptions& options) {
   ByteReader reader(bytes);
   for (char expected : kMagic) {
     char c = 0;

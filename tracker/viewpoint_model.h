@@ -70,7 +70,9 @@ struct ModelView {
 class ViewpointModel {
  public:
   /// Renders every view of `mesh` (Embree, `thread_count` threads; 0 = all) and extracts its
-  /// points. Precondition: options.Check() passes and the mesh passes Mesh::Check.
+  /// points. Points and normals are returned at the cache's float precision, so that a built
+  /// model and its loaded copy are the same numbers (and track the same).
+  /// Precondition: options.Check() passes and the mesh passes Mesh::Check.
   static ViewpointModel Build(const Mesh& mesh, const ViewpointModelOptions& options,
                               int thread_count = 1);
 
@@ -101,6 +103,12 @@ class ViewpointModel {
   static constexpr uint32_t kFormatVersion = 3;
 
  private:
+  /// The cache file's bytes (header and views; points and normals as floats).
+  std::string Serialize() const;
+  /// Reads what Serialize wrote; nothing when `bytes` are truncated or their header differs.
+  static std::optional<ViewpointModel> Parse(const std::string& bytes, uint64_t mesh_hash,
+                                             const ViewpointModelOptions& options);
+
   ViewpointModelOptions options_;
   uint64_t mesh_hash_ = 0;
   Eigen::Vector3d center_in_obj_ = Eigen::Vector3d::Zero();

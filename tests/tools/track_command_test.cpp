@@ -206,3 +206,48 @@ TEST_CASE("rrbench bench track reports frame and module times per state and leav
 
 }  // namespace
 }  // namespace rrbench
+
+namespace rrbench {
+namespace {
+
+// Everything a tracker decided in one frame (not its timings).
+std::string Decisions(const FrameResult& result) {
+  nlohmann::json entry = {{"im_id", result.im_id}, {"state", result.state}, {"score", result.score},
+                          {"signals", result.signals}};
+  if (result.cam_from_obj) {
+    const Eigen::Matrix4d m = result.cam_from_obj->ToMatrix();
+    entry["pose"] = std::vector<double>(m.data(), m.data() + 16);
+  }
+  return entry.dump();
+}
+
+TEST_CASE("rrbench track gives the same rrtrack results whether it builds the viewpoint models or loads them",
+          "[track_command]") {
+  testing::TemporaryDirectory directory;
+  const fs::path bench = directory.path() / "bench";
+  WriteTinyBenchmark(bench);
+  const fs::path config = directory.path() / "config.json";
+  WriteJsonFile({{"type", "rrtrack"}, {"viewpoint_model", {{"n_divides", 1}, {"image_size", 64}}},
+                 {"template_bank", {{"offline_n_divides", 0}, {"offline_inplane_steps", 4}}}},
+                config);
+  const auto track = [&](const std::string& name, const std::string& extra) {
+    const testing::CommandOutput run = RunRrbench("track --bench " + Quote(bench) + " --tracker rrtrack --config " +
+                                                  Quote(config) + " --out " + Quote(directory.path() / name) + extra);
+    INFO(run.err);
+    REQUIRE(run.exit_code == 0);
+    return ReadResultsJsonl(directory.path() / name / "results.jsonl");
+  };
+  // The first run builds the models in-process and writes the cache; the second loads it.
+  const std::vector<FrameResult> built = track("built", "");
+  const fs::path cache = directory.path() / "built" / "viewpoint_models";
+  REQUIRE(fs::exists(cache));
+  const std::vector<FrameResult> loaded = track("loaded", " --cache " + Quote(cache));
+  REQUIRE(built.size() == 6);
+  REQUIRE(loaded.size() == built.size());
+  int differing = 0;
+  for (size_t i = 0; i < built.size(); ++i) differing += Decisions(built[i]) != Decisions(loaded[i]);
+  CHECK(differing == 0);
+}
+
+}  // namespace
+}  // namespace rrbench

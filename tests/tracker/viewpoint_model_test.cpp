@@ -114,13 +114,24 @@ TEST_CASE("The viewpoint-model cache is reused, and rebuilt when the mesh or a p
   REQUIRE(std::filesystem::exists(cache));
   const ViewpointModel again = LoadOrBuildViewpointModel(box, options, cache, &built);
   CHECK_FALSE(built);
+  // The loaded model is the built one, number for number (tracking must not depend on whether
+  // the cache existed).
+  CHECK(again.center_in_obj() == first.center_in_obj());
+  CHECK(again.bounding_radius() == first.bounding_radius());
   REQUIRE(again.views().size() == first.views().size());
+  int differences = 0;
   for (size_t v = 0; v < first.views().size(); ++v) {
-    REQUIRE(again.views()[v].contour_points.size() == first.views()[v].contour_points.size());
-    for (size_t i = 0; i < first.views()[v].contour_points.size(); ++i) {
-      CHECK((again.views()[v].contour_points[i] - first.views()[v].contour_points[i]).norm() < 1e-6);
-    }
+    const ModelView& a = again.views()[v];
+    const ModelView& b = first.views()[v];
+    CHECK(a.direction_in_obj == b.direction_in_obj);
+    differences += a.contour_points != b.contour_points;
+    differences += a.contour_normals != b.contour_normals;
+    differences += a.contour_front_normals != b.contour_front_normals;
+    differences += a.contour_back_normals != b.contour_back_normals;
+    differences += a.surface_points != b.surface_points;
+    differences += a.surface_normals != b.surface_normals;
   }
+  CHECK(differences == 0);
 
   SECTION("a changed mesh") {
     Mesh moved = box;
