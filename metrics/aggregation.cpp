@@ -118,6 +118,18 @@ MethodScores ComputeScores(const std::string& method, const std::vector<FrameErr
   }
   scores.mean_fps = timed_families > 0 ? fps_sum / timed_families : kNaN;
 
+  std::map<std::string, std::vector<std::vector<const FrameErrorRecord*>>> episodes_by_family;
+  for (const auto& [key, episode] : by_episode) episodes_by_family[episode.front()->family].push_back(episode);
+  std::vector<StateHonesty> honesty;
+  for (const std::string& family : families) {
+    const auto episodes = episodes_by_family.find(family);
+    if (episodes == episodes_by_family.end()) continue;
+    scores.family_honesty[family] =
+        ScoreStateHonesty(episodes->second, options.visib_threshold, options.threshold_fraction);
+    honesty.push_back(scores.family_honesty[family]);
+  }
+  scores.mean_honesty = MeanStateHonesty(honesty);
+
   static const std::vector<const FrameErrorRecord*> kNoRecords;
   std::map<std::string, std::vector<EventOutcome>> by_event_family, by_kind;
   for (const GtEvent& event : events) {

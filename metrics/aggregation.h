@@ -7,6 +7,7 @@
 #include "metrics/auc.h"
 #include "metrics/frame_errors.h"
 #include "metrics/recovery_events.h"
+#include "metrics/state_honesty.h"
 
 namespace rrbench::metrics {
 
@@ -58,6 +59,9 @@ struct MethodScores {
   EventScores events;                              ///< pooled over all events (Table IV)
   std::map<std::string, EventScores> family_events;
   std::map<std::string, EventScores> kind_events;  ///< by EventKindName
+  /// State honesty (every episode image, visible or not), per family and its equal-weight mean.
+  std::map<std::string, StateHonesty> family_honesty;
+  StateHonesty mean_honesty;
 };
 
 /// Scores of the `frames` (all evaluated; normalised by each frame's diameter).

@@ -56,6 +56,7 @@ ReportOutput WriteReport(const ReportOptions& options) {
   output.accuracy = AccuracyTable(output.methods);
   output.summary = SummaryTable(output.methods);
   output.recovery = RecoveryTable(output.methods);
+  output.state_honesty = StateHonestyTable(output.methods);
   const auto write_table = [&](const Table& table, const std::string& name) {
     for (const std::string& format : options.formats) {
       const fs::path path = options.out_dir / (name + "." + format);
@@ -69,6 +70,7 @@ ReportOutput WriteReport(const ReportOptions& options) {
   write_table(output.accuracy, "accuracy");
   write_table(output.summary, "summary");
   write_table(output.recovery, "recovery");
+  write_table(output.state_honesty, "state_honesty");
   for (const auto& [method, table] : output.runtime) write_table(table, "runtime_" + FileNameOf(method));
   if (options.plots) {
     const std::vector<fs::path> plots =

@@ -27,13 +27,13 @@ struct ReportOptions {
 
 struct ReportOutput {
   std::vector<MethodScores> methods;
-  Table accuracy, summary, recovery;
+  Table accuracy, summary, recovery, state_honesty;
   std::vector<std::pair<std::string, Table>> runtime;  ///< (method, table) for methods with module timings
   std::vector<std::filesystem::path> written;
 };
 
 /// Rescores each method, builds Table II (accuracy.*), Table III (summary.*), Table IV
-/// (recovery.*) and runtime_<FileNameOf(method)>.* in each format, and the plots (plots/), atomically.
+/// (recovery.*), the state-honesty table (state_honesty.*) and runtime_<FileNameOf(method)>.* in each format, and the plots (plots/), atomically.
 ReportOutput WriteReport(const ReportOptions& options);
 
 }  // namespace rrbench::metrics

@@ -32,6 +32,22 @@ nlohmann::ordered_json EventsToJson(const EventScores& s) {
           {"median_delay", Value(s.median_delay)}};
 }
 
+nlohmann::ordered_json HonestyToJson(const StateHonesty& s) {
+  return {{"frames", s.frames},
+          {"cells", {{"correct_confident", s.correct_confident},
+                     {"correct_lost", s.correct_lost},
+                     {"wrong_confident", s.wrong_confident},
+                     {"wrong_lost", s.wrong_lost},
+                     {"absent_confident", s.absent_confident},
+                     {"absent_lost", s.absent_lost}}},
+          {"silent_failure_rate", Value(s.silent_failure_rate)},
+          {"ghost_rate", Value(s.ghost_rate)},
+          {"false_loss_rate", Value(s.false_loss_rate)},
+          {"stretches", s.stretches},
+          {"detected_stretches", s.detected_stretches},
+          {"median_detection_delay", Value(s.median_detection_delay)}};
+}
+
 }  // namespace
 
 nlohmann::ordered_json ScoreOptionsToJson(const ScoreOptions& options) {
@@ -111,6 +127,15 @@ nlohmann::ordered_json ScoresToJson(const MethodScores& scores, const std::map<s
   }
   events["outcomes"] = outcomes;
   document["events"] = events;
+  nlohmann::ordered_json honesty;
+  honesty["mean"] = HonestyToJson(scores.mean_honesty);
+  nlohmann::ordered_json honesty_families = nlohmann::ordered_json::object();
+  for (const std::string& family : scores.families) {
+    const auto found = scores.family_honesty.find(family);
+    if (found != scores.family_honesty.end()) honesty_families[family] = HonestyToJson(found->second);
+  }
+  honesty["families"] = honesty_families;
+  document["state_honesty"] = honesty;
   nlohmann::ordered_json runtime_json = nlohmann::ordered_json::object();
   for (const auto& [name, group] : runtime) {
     runtime_json[name] = {{"frames", group.frames}, {"mean_total_ms", group.mean_total_ms},

@@ -175,6 +175,40 @@ Table RecoveryTable(const std::vector<MethodScores>& methods) {
   return table;
 }
 
+Table StateHonestyTable(const std::vector<MethodScores>& methods) {
+  Table table;
+  table.caption = "State honesty: frames per cell (ground truth correct / wrong / absent x tracker "
+                  "confident / lost), silent-failure, ghost and false-loss rates (%), bad stretches "
+                  "detected, median loss-detection delay (frames)";
+  table.label = "tab:state_honesty";
+  table.label_columns = 2;
+  table.header = {{{"Method"}, {"Family"}, {"Correct", false, 2}, {"Wrong", false, 2}, {"Absent", false, 2},
+                   {"Silent"}, {"Ghost"}, {"False loss"}, {"Detected"}, {"Delay"}},
+                  {{""}, {""}, {"conf."}, {"lost"}, {"conf."}, {"lost"}, {"conf."}, {"lost"},
+                   {"%"}, {"%"}, {"%"}, {"stretches"}, {"frames"}}};
+  const auto add_row = [&](const std::string& method, const std::string& family, const StateHonesty& h) {
+    table.rows.push_back({{method}, {family}, {std::to_string(h.correct_confident)}, {std::to_string(h.correct_lost)},
+                          {std::to_string(h.wrong_confident)}, {std::to_string(h.wrong_lost)},
+                          {std::to_string(h.absent_confident)}, {std::to_string(h.absent_lost)},
+                          {Format(h.silent_failure_rate, 1)}, {Format(h.ghost_rate, 1)},
+                          {Format(h.false_loss_rate, 1)},
+                          {std::to_string(h.detected_stretches) + "/" + std::to_string(h.stretches)},
+                          {Format(h.median_detection_delay, 1)}});
+  };
+  for (const MethodScores& m : methods) {
+    table.rules_before.push_back(table.rows.size());
+    bool first = true;
+    for (const std::string& family : m.families) {
+      const auto found = m.family_honesty.find(family);
+      if (found == m.family_honesty.end()) continue;
+      add_row(first ? m.method : "", family, found->second);
+      first = false;
+    }
+    add_row(first ? m.method : "", "MEAN", m.mean_honesty);
+  }
+  return table;
+}
+
 Table RuntimeTable(const std::string& method, const std::map<std::string, RuntimeGroup>& runtime) {
   Table table;
   table.caption = "Mean runtime per frame of each module (ms), " + method;

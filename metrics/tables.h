@@ -44,6 +44,11 @@ Table SummaryTable(const std::vector<MethodScores>& methods);
 /// printed as fractions as the paper does), median Delay (frames, lowest in bold) and FPS.
 Table RecoveryTable(const std::vector<MethodScores>& methods);
 
+/// State honesty (docs/metrics.md): per method, one row per family and a MEAN row (equal-weight
+/// rates, summed counts) with the six cells (frames), the silent-failure, ghost and false-loss
+/// rates (%), the bad stretches detected / all and the median loss-detection delay (frames).
+Table StateHonestyTable(const std::vector<MethodScores>& methods);
+
 /// Mean per-frame cost of each module for one method, one column per state group.
 Table RuntimeTable(const std::string& method, const std::map<std::string, RuntimeGroup>& runtime);
 

@@ -74,6 +74,7 @@ void AddEvalCommand(CLI::App& app, Action& run) {
       }
       std::cout << metrics::ToMarkdown(metrics::AccuracyTable({output.scores})) << '\n'
                 << metrics::ToMarkdown(metrics::RecoveryTable({output.scores})) << '\n'
+                << metrics::ToMarkdown(metrics::StateHonestyTable({output.scores})) << '\n'
                 << "frame errors " << (output.cache_hit ? "reused from " : "written to ")
                 << output.frame_errors_path.string() << "\nscores written to " << output.scores_path.string()
                 << '\n';

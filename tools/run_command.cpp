@@ -91,6 +91,7 @@ void AddRunCommand(CLI::App& app, Action& run) {
                << "Benchmark: `" << bench.string() << "` (`rrbench info " << bench.string() << "` prints its Table I).\n\n"
                << "## Table II\n\n" << metrics::ToMarkdown(output.accuracy) << "\n"
                << "## Recovery (Table IV)\n\n" << metrics::ToMarkdown(output.recovery) << "\n"
+               << "## State honesty\n\n" << metrics::ToMarkdown(output.state_honesty) << "\n"
                << "## Files\n\n";
       for (const std::filesystem::path& file : output.written) {
         const std::string relative = std::filesystem::relative(file, out).string();

@@ -96,6 +96,21 @@ void CheckCaseD(const nlohmann::json& scores) {
   CHECK(scores["events"]["all"]["median_delay"].get<double>() == Approx(0.0));
   CHECK(scores["events"]["all"]["post_adds"].get<double>() == Approx(50.0));
   CHECK(scores["events"]["all"]["post_add"].get<double>() == Approx(50.0));
+  // State honesty: every result says "tracking" (or, in a BOP CSV or an ob_in_cam folder,
+  // nothing, which counts as confident). Images 0, 1, 3 correct and confident; image 2 absent
+  // with a pose (a ghost); image 4 visible without a pose (wrong and lost, detected at once).
+  const nlohmann::json& honesty = scores["state_honesty"]["mean"];
+  CHECK(honesty["frames"] == 5);
+  CHECK(honesty["cells"]["correct_confident"] == 3);
+  CHECK(honesty["cells"]["absent_confident"] == 1);
+  CHECK(honesty["cells"]["wrong_lost"] == 1);
+  CHECK(honesty["silent_failure_rate"].get<double>() == Approx(0.0));
+  CHECK(honesty["ghost_rate"].get<double>() == Approx(100.0));
+  CHECK(honesty["false_loss_rate"].get<double>() == Approx(0.0));
+  CHECK(honesty["stretches"] == 2);
+  CHECK(honesty["detected_stretches"] == 1);
+  CHECK(honesty["median_detection_delay"].get<double>() == Approx(0.0));
+  CHECK(scores["state_honesty"]["families"]["franka"]["ghost_rate"].get<double>() == Approx(100.0));
 }
 
 TEST_CASE("Evaluate: hand-computed scores from our JSONL, with the error cache", "[evaluation]") {
@@ -152,6 +167,16 @@ TEST_CASE("Evaluate: a BOP CSV and FoundationPose ob_in_cam folders give the sam
   }
   CHECK(Evaluate(EvalOptions{dir.path() / "bench", dir.path() / "bop", dir.path() / "o", "", {}, {}, {}, true})
             .scores.method == "gigapose");
+  // The same poses with a "lost" state where the object is absent: no ghost any more, and the
+  // absence is a detected stretch.
+  std::vector<FrameResult> honest = Results();
+  honest[2].state = "lost";
+  WriteResultsJsonl(honest, dir.path() / "honest.jsonl");
+  const EvalOutput output =
+      Evaluate(EvalOptions{dir.path() / "bench", dir.path() / "honest.jsonl", dir.path() / "oh", "", {}, {}, {}, true});
+  CHECK(output.scores.mean_honesty.absent_lost == 1);
+  CHECK(output.scores.mean_honesty.ghost_rate == Approx(0.0));
+  CHECK(output.scores.mean_honesty.detected_stretches == 2);
 }
 
 TEST_CASE("rrbench eval writes scores.json and reports bad results in one line with exit 2", "[evaluation]") {
