@@ -52,6 +52,15 @@ EvalOutput Evaluate(const EvalOptions& options) {
     ++evaluated;
     if (!record.has_estimate) ++missing;
   }
+  FunnelOptions funnel_options;
+  funnel_options.window = options.scores.events.window;
+  funnel_options.threshold_fraction = options.scores.threshold_fraction;
+  const std::set<int> funnel_objects = FunnelObjects(truth, matched, funnel_options);
+  const std::map<int, ObjectModel> funnel_models =
+      funnel_objects.empty() ? std::map<int, ObjectModel>{}
+                             : LoadObjectModels(options.bench_dir / "models", funnel_objects, options.model_points);
+  output.funnel = ComputeRecoveryFunnel(truth, funnel_models, matched, funnel_options, source);
+  output.scores_json["recovery_funnel"] = FunnelToJson(output.funnel, truth.families);
   output.scores_json["diagnostics"] = {{"results_read", loaded.results.size()},
                                        {"results_matched", matched.by_frame.size()},
                                        {"results_outside_episodes", matched.unmatched},

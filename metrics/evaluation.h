@@ -7,6 +7,7 @@
 #include "metrics/aggregation.h"
 #include "metrics/error_cache.h"
 #include "metrics/object_models.h"
+#include "metrics/recovery_funnel.h"
 #include "metrics/runtime.h"
 
 namespace rrbench::metrics {
@@ -31,6 +32,7 @@ struct EvalOutput {
   std::filesystem::path scores_path;      ///< out_dir/scores.json
   std::filesystem::path frame_errors_path;
   bool cache_hit = false;
+  RecoveryFunnel funnel;  ///< from the results' signals.recovery (all zero without)
 };
 
 /// Loads the ground truth and the results, matches them (MatchResults' rules), computes or

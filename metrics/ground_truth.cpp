@@ -54,8 +54,9 @@ GroundTruth LoadGroundTruth(const fs::path& bench_dir) {
             throw InputError((scene_dir / "scene_gt_info.json").string(), std::to_string(im_id),
                              "an entry for gt index " + std::to_string(info.gt_index));
           }
+          const GtInfo& visibility = gt_info->second[info.gt_index];
           episode.frames.push_back(
-              GtFrame{im_id, gt->second[info.gt_index].cam_from_obj, gt_info->second[info.gt_index].visib_fract});
+              GtFrame{im_id, gt->second[info.gt_index].cam_from_obj, visibility.visib_fract, visibility.bbox_visib});
         }
         truth.episodes.push_back(std::move(episode));
       }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -17,6 +18,9 @@ struct GtFrame {
   int im_id = 0;
   Rigid3d cam_from_obj;      ///< metres
   double visib_fract = 0.0;  ///< from scene_gt_info.json
+  /// scene_gt_info.json's bbox_visib: [x, y, width, height] of the visible mask, pixels
+  /// (width -1 or 0 when nothing is visible).
+  std::array<int, 4> bbox_visib = {-1, -1, -1, -1};
 };
 
 /// A tracking episode with the ground truth of each of its images that has one.

@@ -209,6 +209,28 @@ Table StateHonestyTable(const std::vector<MethodScores>& methods) {
   return table;
 }
 
+Table RecoveryFunnelTable(const std::string& method, const RecoveryFunnel& funnel,
+                          const std::vector<std::string>& families) {
+  Table table;
+  table.caption = "Recovery funnel, " + method + ": events whose reappearance window has recovery work, a "
+                  "candidate region on the target (IoU >= 0.5), a hypothesis within 0.1d before and after "
+                  "refinement, a correct accepted one";
+  table.label = "tab:recovery_funnel";
+  table.header = {{{"Family"}, {"Events"}, {"Work"}, {"Region"}, {"Before"}, {"After"}, {"Accepted"}}};
+  const auto add_row = [&](const std::string& name, const FunnelCounts& c) {
+    table.rows.push_back({{name}, {std::to_string(c.events)}, {std::to_string(c.with_work)},
+                          {std::to_string(c.region)}, {std::to_string(c.before)}, {std::to_string(c.after)},
+                          {std::to_string(c.accepted)}});
+  };
+  for (const std::string& family : families) {
+    const auto found = funnel.families.find(family);
+    if (found != funnel.families.end() && found->second.events > 0) add_row(family, found->second);
+  }
+  table.rules_before.push_back(table.rows.size());
+  add_row("all", funnel.all);
+  return table;
+}
+
 Table RuntimeTable(const std::string& method, const std::map<std::string, RuntimeGroup>& runtime) {
   Table table;
   table.caption = "Mean runtime per frame of each module (ms), " + method;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "metrics/aggregation.h"
+#include "metrics/recovery_funnel.h"
 #include "metrics/runtime.h"
 
 namespace rrbench::metrics {
@@ -48,6 +49,11 @@ Table RecoveryTable(const std::vector<MethodScores>& methods);
 /// rates, summed counts) with the six cells (frames), the silent-failure, ghost and false-loss
 /// rates (%), the bad stretches detected / all and the median loss-detection delay (frames).
 Table StateHonestyTable(const std::vector<MethodScores>& methods);
+
+/// The recovery funnel of one method (docs/metrics.md): per family and in all, the events whose
+/// reappearance window reached each stage of the logged recovery work.
+Table RecoveryFunnelTable(const std::string& method, const RecoveryFunnel& funnel,
+                          const std::vector<std::string>& families);
 
 /// Mean per-frame cost of each module for one method, one column per state group.
 Table RuntimeTable(const std::string& method, const std::map<std::string, RuntimeGroup>& runtime);

@@ -75,6 +75,9 @@ void AddEvalCommand(CLI::App& app, Action& run) {
       std::cout << metrics::ToMarkdown(metrics::AccuracyTable({output.scores})) << '\n'
                 << metrics::ToMarkdown(metrics::RecoveryTable({output.scores})) << '\n'
                 << metrics::ToMarkdown(metrics::StateHonestyTable({output.scores})) << '\n'
+                << metrics::ToMarkdown(metrics::RecoveryFunnelTable(output.scores.method, output.funnel,
+                                                                    output.scores.families))
+                << '\n'
                 << "frame errors " << (output.cache_hit ? "reused from " : "written to ")
                 << output.frame_errors_path.string() << "\nscores written to " << output.scores_path.string()
                 << '\n';

@@ -119,6 +119,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   if (!(max_recovery_shift_diameters > 0.0)) {
     throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
   }
+  if (log_recovery_hypotheses < 0) throw InputError(source, "log_recovery_hypotheses", "expected >= 0");
   if (bank_write_interval < 1) throw InputError(source, "bank_write_interval", "expected >= 1");
   if (similarity_probe_interval < 1) throw InputError(source, "similarity_probe_interval", "expected >= 1");
 }
@@ -164,6 +165,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"local_hypothesis", local_hypothesis},
           {"refinement_tolerance", refinement_tolerance},
           {"accept_min_depth_inliers", accept_min_depth_inliers},
+          {"log_recovery_hypotheses", log_recovery_hypotheses},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
 }
@@ -226,6 +228,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("local_hypothesis", options.local_hypothesis);
   reader.Read("refinement_tolerance", options.refinement_tolerance);
   reader.Read("accept_min_depth_inliers", options.accept_min_depth_inliers);
+  reader.Read("log_recovery_hypotheses", options.log_recovery_hypotheses);
   reader.Read("bank_write_interval", options.bank_write_interval);
   reader.Read("similarity_probe_interval", options.similarity_probe_interval);
   options.Check(source);
@@ -497,135 +500,279 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   return result;
 }
 
+/// One frame's recovery work: the regions looked at and every hypothesis tried, in order.
+struct RRTrackTracker::RecoveryAttempt {
+  struct Region {
+    cv::Rect box;              ///< bounding box of the region's mask, full-resolution pixels
+    int area = 0;
+    const char* source = "";   ///< "local" (propagated around the last pose) or "search"
+    double similarity = -2.0;  ///< best bank similarity of its descriptor; -2: none computed
+    bool selected = false;     ///< it got hypotheses
+  };
+  struct Tried {
+    Hypothesis evaluated;
+    RankScore rank;
+    Rigid3d initial;
+    int region = -1;
+    const char* source = "";  ///< "local", "offline", "online" or "fallback"
+    double similarity = -2.0;
+    bool diverged = false;    ///< refinement ran off; not ranked, never accepted
+  };
+  Segmentation local;
+  std::vector<Segmentation> masks;  ///< the segmenter's whole-frame candidates
+  std::vector<Region> regions;
+  std::vector<Tried> hypotheses;
+  int ranked = 0;  ///< hypotheses that did not diverge
+};
+
+/// A search region with its descriptor, ordered by its best similarity in either bank.
+struct RRTrackTracker::CandidateRegion {
+  const Segmentation* mask;
+  Descriptor descriptor;
+  double similarity;
+  int region;  ///< index in RecoveryAttempt::regions
+};
+
+namespace {
+
+double Rounded(double value) {
+  if (!std::isfinite(value) || value == 0.0) return value;
+  const double scale = std::pow(10.0, 5 - std::floor(std::log10(std::abs(value))));
+  return std::round(value * scale) / scale;
+}
+
+/// [rx, ry, rz, tx, ty, tz]: rotation vector (radians) and translation (metres) of cam_from_obj,
+/// to 6 significant digits.
+nlohmann::json PoseLog(const Rigid3d& cam_from_obj) {
+  const Eigen::AngleAxisd angle_axis(cam_from_obj.rotation);
+  const Eigen::Vector3d rotation_vector = angle_axis.angle() * angle_axis.axis();
+  nlohmann::json pose = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) pose.push_back(Rounded(rotation_vector[i]));
+  for (int i = 0; i < 3; ++i) pose.push_back(Rounded(cam_from_obj.translation[i]));
+  return pose;
+}
+
+nlohmann::json SimilarityLog(double similarity) {
+  return similarity < -1.5 ? nlohmann::json(nullptr) : nlohmann::json(Rounded(similarity));
+}
+
+}  // namespace
+
+void RRTrackTracker::Consider(const Frame& frame, const Rigid3d& initial, const Segmentation& mask, int region,
+                              const char* source, double similarity, RecoveryAttempt& attempt,
+                              TrackResult& result) {
+  RecoveryAttempt::Tried tried;
+  tried.evaluated = Evaluate(frame, initial, mask, result.module_ms);
+  tried.initial = initial;
+  tried.region = region;
+  tried.source = source;
+  tried.similarity = similarity;
+  // A retrieval hypothesis whose refinement ran far from where the observation put the object
+  // has diverged; it must not win by a lucky overlap.
+  const double moved = (tried.evaluated.refined.cam_from_obj.translation - initial.translation).norm();
+  tried.diverged = std::string(source) != "local" && moved > options_.max_recovery_shift_diameters * diameter_;
+  if (!tried.diverged) {
+    const TimingClock::time_point start = TimingClock::now();
+    tried.rank = ranker_.Score(frame, tried.evaluated.render, refiner_.histograms(), mask.mask);
+    Charge(result.module_ms, "rank", start);
+    ++attempt.ranked;
+  }
+  attempt.hypotheses.push_back(std::move(tried));
+}
+
+// The local hypothesis: the mask propagated around the last pose before the loss, and that pose
+// refined against it. A loss declared under a passing occlusion is taken back as soon as the
+// pose explains the mask again (the classical note's occlusion coasting).
+void RRTrackTracker::TryLocalHypothesis(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
+  const Rigid3d last = history_.back();
+  TimingClock::time_point start = TimingClock::now();
+  const MaskRender render = mask_renderer_.Render(last, frame.intrinsics);
+  Charge(result.module_ms, "mask_render", start);
+  if (render.empty()) return;
+  start = TimingClock::now();
+  attempt.local = segmenter_->Propagate(frame, render, ViewDirectionInObj(last, center_in_obj_),
+                                        2.0 * options_.min_search_margin_px);
+  Charge(result.module_ms, "segment", start);
+  if (attempt.local.area < options_.lost_min_area_px) return;
+  RecoveryAttempt::Region region;
+  region.box = cv::boundingRect(attempt.local.mask);
+  region.area = attempt.local.area;
+  region.source = "local";
+  region.selected = true;
+  attempt.regions.push_back(region);
+  Consider(frame, last, attempt.local, static_cast<int>(attempt.regions.size()) - 1, "local", -2.0, attempt, result);
+}
+
+// Dual-bank retrieval on the segmenter's whole-frame candidates. The segmenter orders its blobs
+// by colour likelihood, which often ranks the target low; the descriptor's best similarity in
+// either bank (a blob shaped like a view of the object) orders them instead, and the best
+// recovery_masks of them get hypotheses.
+std::vector<RRTrackTracker::CandidateRegion> RRTrackTracker::RankCandidateRegions(const Frame& frame,
+                                                                                 RecoveryAttempt& attempt,
+                                                                                 TrackResult& result) const {
+  TimingClock::time_point start = TimingClock::now();
+  attempt.masks = segmenter_->Search(frame, options_.search_candidates);
+  Charge(result.module_ms, "search", start);
+  std::vector<CandidateRegion> ranked;
+  start = TimingClock::now();
+  for (const Segmentation& mask : attempt.masks) {
+    RecoveryAttempt::Region region;
+    region.area = mask.area;
+    region.source = "search";
+    if (options_.log_recovery_hypotheses > 0) region.box = cv::boundingRect(mask.mask);
+    Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
+    if (descriptor.size() > 0) {
+      double similarity = -1.0;
+      for (const TemplateMatch& match : offline_bank_->TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
+      for (const TemplateMatch& match : online_bank_.TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
+      region.similarity = similarity;
+      ranked.push_back({&mask, std::move(descriptor), similarity, static_cast<int>(attempt.regions.size())});
+    }
+    attempt.regions.push_back(region);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const CandidateRegion& a, const CandidateRegion& b) { return a.similarity > b.similarity; });
+  if (static_cast<int>(ranked.size()) > options_.recovery_masks) ranked.resize(options_.recovery_masks);
+  for (const CandidateRegion& candidate : ranked) attempt.regions[candidate.region].selected = true;
+  Charge(result.module_ms, "descriptor", start);
+  return ranked;
+}
+
+void RRTrackTracker::TryRetrievalHypotheses(const Frame& frame, const CandidateRegion& region,
+                                            RecoveryAttempt& attempt, TrackResult& result) {
+  const Segmentation& mask = *region.mask;
+  const Descriptor& descriptor = region.descriptor;
+  const double surface_depth = MedianDepthInMask(frame.depth, mask.mask);
+  // The centre's depth: behind the median surface depth, or from the mask's scale against the
+  // last well-tracked view when the mask has no depth (beyond the sensor's range).
+  const double depth = surface_depth > 0.0
+                           ? surface_depth + 0.5 * bounding_radius_
+                           : reference_depth_ * std::sqrt(reference_area_px_ / std::max(1, mask.area));
+  if (!(depth > 0.0)) return;
+  // Each bank's top K, each held to its own threshold; the wider offline sweep when none passes
+  // (our stand-in for the paper's spherical fallback).
+  const TimingClock::time_point start = TimingClock::now();
+  std::vector<std::pair<TemplateMatch, const char*>> candidates;
+  const double offline_floor = Threshold(offline_similarity_, options_.similarity_offline);
+  const double online_floor = Threshold(online_similarity_, options_.similarity_online);
+  for (const TemplateMatch& match : offline_bank_->TopK(descriptor, options_.retrieval_k)) {
+    if (match.similarity >= offline_floor) candidates.emplace_back(match, "offline");
+  }
+  for (const TemplateMatch& match : online_bank_.TopK(descriptor, options_.retrieval_k)) {
+    if (match.similarity >= online_floor) candidates.emplace_back(match, "online");
+  }
+  if (candidates.empty()) {
+    for (const TemplateMatch& match : offline_bank_->TopK(descriptor, options_.fallback_k)) {
+      candidates.emplace_back(match, "fallback");
+    }
+  }
+  Charge(result.module_ms, "retrieval", start);
+
+  const Eigen::Vector2d centre = MaskBoxCentre(mask.mask);
+  const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, centre);
+  const Eigen::Vector3d centre_in_cam = depth * frame.intrinsics.BackProject(centre, 1.0);
+  for (const auto& [match, source] : candidates) {
+    // The template rotation is that of an object whose centre is on the optical axis; turn it
+    // onto the ray through the mask centre, and put the object's centre on that ray.
+    const Eigen::Matrix3d rotation = compensation * match.rotation;
+    Consider(frame, Rigid3d(rotation, centre_in_cam - rotation * center_in_obj_), mask, region.region, source,
+             match.similarity, attempt, result);
+  }
+}
+
+// Acceptance (Eq. 12): the best-ranked hypothesis that explains its mask (P* > tau_track) and,
+// our additions, covers enough of it (S* > rho_accept: a pose whose render swallows the mask
+// has P* = 1) and agrees with the depth it covers (a pose fitted to a blob of the wall explains
+// the blob's outline, not its depth).
+int RRTrackTracker::Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept) const {
+  int accepted = -1;
+  for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
+    const RecoveryAttempt::Tried& candidate = attempt.hypotheses[i];
+    if (candidate.diverged) continue;
+    const MaskAgreement& agreement = candidate.evaluated.agreement;
+    const RankScore& rank = candidate.rank;
+    const bool depth_agrees = rank.compared_pixels == 0 || rank.depth_inliers >= options_.accept_min_depth_inliers;
+    if (agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
+        (accepted < 0 || rank.score > attempt.hypotheses[accepted].rank.score)) {
+      accepted = static_cast<int>(i);
+    }
+  }
+  return accepted;
+}
+
+nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int accepted) const {
+  nlohmann::json regions = nlohmann::json::array();
+  for (const RecoveryAttempt::Region& region : attempt.regions) {
+    regions.push_back({{"box", {region.box.x, region.box.y, region.box.width, region.box.height}},
+                       {"area", region.area},
+                       {"source", region.source},
+                       {"similarity", SimilarityLog(region.similarity)},
+                       {"selected", region.selected}});
+  }
+  // The first log_recovery_hypotheses hypotheses; the accepted one always.
+  std::vector<int> logged;
+  const int total = static_cast<int>(attempt.hypotheses.size());
+  for (int i = 0; i < std::min(total, options_.log_recovery_hypotheses); ++i) logged.push_back(i);
+  if (accepted >= static_cast<int>(logged.size()) && !logged.empty()) logged.back() = accepted;
+  nlohmann::json hypotheses = nlohmann::json::array();
+  for (int i : logged) {
+    const RecoveryAttempt::Tried& tried = attempt.hypotheses[i];
+    nlohmann::json entry = {{"region", tried.region},
+                            {"source", tried.source},
+                            {"similarity", SimilarityLog(tried.similarity)},
+                            {"initial", PoseLog(tried.initial)},
+                            {"refined", PoseLog(tried.evaluated.refined.cam_from_obj)},
+                            {"diverged", tried.diverged},
+                            {"P", Rounded(tried.evaluated.agreement.precision)},
+                            {"S", Rounded(tried.evaluated.agreement.support)},
+                            {"accepted", i == accepted}};
+    if (!tried.diverged) {
+      entry["score"] = Rounded(tried.rank.score);
+      entry["features"] = {{"depth_inliers", Rounded(tried.rank.depth_inliers)},
+                           {"free_space", Rounded(tried.rank.free_space)},
+                           {"silhouette", Rounded(tried.rank.silhouette)},
+                           {"color", Rounded(tried.rank.color)},
+                           {"compared_pixels", tried.rank.compared_pixels}};
+    }
+    hypotheses.push_back(entry);
+  }
+  return {{"regions", regions}, {"hypotheses", hypotheses}, {"hypotheses_tried", total}};
+}
+
 TrackResult RRTrackTracker::Recover(const Frame& frame) {
   TrackResult result;
   const double tau_track = Threshold(precision_, options_.precision_track);
   const double rho_accept = Threshold(support_, options_.support_accept);
-
-  // Every hypothesis is refined, rendered, compared with the mask it came from and ranked.
-  std::vector<std::pair<Hypothesis, RankScore>> hypotheses;
-  auto consider = [&](const Rigid3d& initial, const Segmentation& mask, bool from_retrieval) {
-    Hypothesis hypothesis = Evaluate(frame, initial, mask, result.module_ms);
-    // A retrieval hypothesis whose refinement ran far from where the observation put the
-    // object has diverged; it must not win by a lucky overlap.
-    const double moved = (hypothesis.refined.cam_from_obj.translation - initial.translation).norm();
-    if (from_retrieval && moved > options_.max_recovery_shift_diameters * diameter_) return;
-    const TimingClock::time_point start = TimingClock::now();
-    const RankScore rank = ranker_.Score(frame, hypothesis.render, refiner_.histograms(), mask.mask);
-    Charge(result.module_ms, "rank", start);
-    hypotheses.emplace_back(std::move(hypothesis), rank);
-  };
-
-  // The local hypothesis: the mask propagated around the last pose before the loss, and that
-  // pose refined against it. A loss declared under a passing occlusion is taken back as soon
-  // as the pose explains the mask again (the classical note's occlusion coasting).
-  if (options_.local_hypothesis) {
-    const Rigid3d last = history_.back();
-    TimingClock::time_point start = TimingClock::now();
-    const MaskRender render = mask_renderer_.Render(last, frame.intrinsics);
-    Charge(result.module_ms, "mask_render", start);
-    if (!render.empty()) {
-      start = TimingClock::now();
-      const Segmentation local = segmenter_->Propagate(
-          frame, render, ViewDirectionInObj(last, center_in_obj_), 2.0 * options_.min_search_margin_px);
-      Charge(result.module_ms, "segment", start);
-      if (local.area >= options_.lost_min_area_px) consider(last, local, false);
-    }
+  RecoveryAttempt attempt;
+  if (options_.local_hypothesis) TryLocalHypothesis(frame, attempt, result);
+  for (const CandidateRegion& region : RankCandidateRegions(frame, attempt, result)) {
+    TryRetrievalHypotheses(frame, region, attempt, result);
+  }
+  const int accepted = Accept(attempt, tau_track, rho_accept);
+  int top = -1;
+  for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
+    if (attempt.hypotheses[i].diverged) continue;
+    if (top < 0 || attempt.hypotheses[i].rank.score > attempt.hypotheses[top].rank.score) top = static_cast<int>(i);
   }
 
-  // Dual-bank retrieval on the segmenter's whole-frame candidates. The segmenter orders its
-  // blobs by colour likelihood, which often ranks the target low; the descriptor's best
-  // similarity in either bank (a blob shaped like a view of the object) orders them instead,
-  // and the best recovery_masks of them get hypotheses.
-  TimingClock::time_point start = TimingClock::now();
-  const std::vector<Segmentation> masks = segmenter_->Search(frame, options_.search_candidates);
-  Charge(result.module_ms, "search", start);
-  struct Candidate {
-    const Segmentation* mask;
-    Descriptor descriptor;
-    double similarity;
-  };
-  std::vector<Candidate> ranked;
-  start = TimingClock::now();
-  for (const Segmentation& mask : masks) {
-    Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
-    if (descriptor.size() == 0) continue;
-    double similarity = -1.0;
-    for (const TemplateMatch& match : offline_bank_->TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
-    for (const TemplateMatch& match : online_bank_.TopK(descriptor, 1)) similarity = std::max(similarity, match.similarity);
-    ranked.push_back({&mask, std::move(descriptor), similarity});
+  result.state = attempt.ranked == 0 ? TrackState::kLost : TrackState::kRecovering;
+  result.signals = {{"candidate_masks", attempt.masks.size()}, {"hypotheses", attempt.ranked},
+                    {"tau_track", tau_track}, {"rho_accept", rho_accept}, {"accepted", accepted >= 0}};
+  const int reported = accepted >= 0 ? accepted : top;
+  if (reported >= 0) {
+    const RecoveryAttempt::Tried& tried = attempt.hypotheses[reported];
+    result.signals["P_star"] = tried.evaluated.agreement.precision;
+    result.signals["S_star"] = tried.evaluated.agreement.support;
+    result.score = tried.rank.score;
+    result.signals["depth_inliers_star"] = tried.rank.depth_inliers;
   }
-  std::stable_sort(ranked.begin(), ranked.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.similarity > b.similarity; });
-  if (static_cast<int>(ranked.size()) > options_.recovery_masks) ranked.resize(options_.recovery_masks);
-  Charge(result.module_ms, "descriptor", start);
-  for (const Candidate& candidate : ranked) {
-    const Segmentation& mask = *candidate.mask;
-    const Descriptor& descriptor = candidate.descriptor;
-    const double surface_depth = MedianDepthInMask(frame.depth, mask.mask);
-    // The centre's depth: behind the median surface depth, or from the mask's scale against
-    // the last well-tracked view when the mask has no depth (beyond the sensor's range).
-    const double depth = surface_depth > 0.0
-                             ? surface_depth + 0.5 * bounding_radius_
-                             : reference_depth_ * std::sqrt(reference_area_px_ / std::max(1, mask.area));
-    if (!(depth > 0.0)) continue;
-    // Each bank's top K, each held to its own threshold; the wider offline sweep when none
-    // passes (our stand-in for the paper's spherical fallback).
-    start = TimingClock::now();
-    std::vector<TemplateMatch> candidates;
-    const double offline_floor = Threshold(offline_similarity_, options_.similarity_offline);
-    const double online_floor = Threshold(online_similarity_, options_.similarity_online);
-    for (const TemplateMatch& match : offline_bank_->TopK(descriptor, options_.retrieval_k)) {
-      if (match.similarity >= offline_floor) candidates.push_back(match);
-    }
-    for (const TemplateMatch& match : online_bank_.TopK(descriptor, options_.retrieval_k)) {
-      if (match.similarity >= online_floor) candidates.push_back(match);
-    }
-    if (candidates.empty()) candidates = offline_bank_->TopK(descriptor, options_.fallback_k);
-    Charge(result.module_ms, "retrieval", start);
-
-    const Eigen::Vector2d centre = MaskBoxCentre(mask.mask);
-    const Eigen::Matrix3d compensation = ViewpointCompensation(frame.intrinsics, centre);
-    const Eigen::Vector3d centre_in_cam = depth * frame.intrinsics.BackProject(centre, 1.0);
-    for (const TemplateMatch& match : candidates) {
-      // The template rotation is that of an object whose centre is on the optical axis; turn
-      // it onto the ray through the mask centre, and put the object's centre on that ray.
-      const Eigen::Matrix3d rotation = compensation * match.rotation;
-      consider(Rigid3d(rotation, centre_in_cam - rotation * center_in_obj_), mask, true);
-    }
-  }
-
-  // Acceptance (Eq. 12): the best-ranked hypothesis that explains its mask (P* > tau_track)
-  // and, our additions, covers enough of it (S* > rho_accept: a pose whose render swallows the
-  // mask has P* = 1) and agrees with the depth it covers (a pose fitted to a blob of the wall
-  // explains the blob's outline, not its depth).
-  const std::pair<Hypothesis, RankScore>* accepted = nullptr;
-  const std::pair<Hypothesis, RankScore>* top = nullptr;
-  for (const auto& candidate : hypotheses) {
-    if (!top || candidate.second.score > top->second.score) top = &candidate;
-    const MaskAgreement& agreement = candidate.first.agreement;
-    const RankScore& rank = candidate.second;
-    const bool depth_agrees = rank.compared_pixels == 0 || rank.depth_inliers >= options_.accept_min_depth_inliers;
-    if (agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
-        (!accepted || rank.score > accepted->second.score)) {
-      accepted = &candidate;
-    }
-  }
-  result.state = hypotheses.empty() ? TrackState::kLost : TrackState::kRecovering;
-  result.signals = {{"candidate_masks", masks.size()}, {"hypotheses", hypotheses.size()},
-                    {"tau_track", tau_track}, {"rho_accept", rho_accept}, {"accepted", accepted != nullptr}};
-  const auto* reported = accepted ? accepted : top;
-  if (reported) {
-    result.signals["P_star"] = reported->first.agreement.precision;
-    result.signals["S_star"] = reported->first.agreement.support;
-    result.score = reported->second.score;
-    result.signals["depth_inliers_star"] = reported->second.depth_inliers;
-  }
-  if (accepted) {
+  if (options_.log_recovery_hypotheses > 0) result.signals["recovery"] = RecoveryLog(attempt, accepted);
+  if (accepted >= 0) {
+    const Rigid3d& pose = attempt.hypotheses[accepted].evaluated.refined.cam_from_obj;
     lost_ = false;
     history_.clear();
-    history_.push_back(accepted->first.refined.cam_from_obj);
-    result.cam_from_obj = accepted->first.refined.cam_from_obj;
+    history_.push_back(pose);
+    result.cam_from_obj = pose;
   }
   return result;
 }

@@ -80,6 +80,9 @@ struct RRTrackOptions {
   /// A recovery needs at least this share of the hypothesis' rendered pixels with depth to
   /// agree with the observed depth (the ranker's depth-inlier cue; not in the paper).
   double accept_min_depth_inliers = 0.5;
+  /// Recovery work logged per recovering frame in signals.recovery (docs/episode_format.md):
+  /// at most this many hypotheses (0: no log). Regions are logged up to search_candidates + 1.
+  int log_recovery_hypotheses = 32;
   int bank_write_interval = 10;     ///< frames between online anchors
   int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
 
@@ -107,8 +110,24 @@ class RRTrackTracker : public Tracker {
 
  private:
   struct Hypothesis;
+  struct RecoveryAttempt;
+  struct CandidateRegion;
   TrackResult TrackLocally(const Frame& frame);
+  /// Recovery (the paper's Sec. III-E), in stages, each adding to `attempt`: the local
+  /// hypothesis, the candidate regions ranked by bank similarity, the retrieval hypotheses of
+  /// the best regions, acceptance, and the log of all of it in the result's signals.
   TrackResult Recover(const Frame& frame);
+  void TryLocalHypothesis(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
+  std::vector<CandidateRegion> RankCandidateRegions(const Frame& frame, RecoveryAttempt& attempt,
+                                                    TrackResult& result) const;
+  void TryRetrievalHypotheses(const Frame& frame, const CandidateRegion& region, RecoveryAttempt& attempt,
+                              TrackResult& result);
+  /// Refines, renders and ranks one hypothesis against the region it came from.
+  void Consider(const Frame& frame, const Rigid3d& initial, const Segmentation& mask, int region,
+                const char* source, double similarity, RecoveryAttempt& attempt, TrackResult& result);
+  /// The index of the accepted hypothesis (Eq. 12 and our additions), -1 when none passes.
+  int Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept) const;
+  nlohmann::json RecoveryLog(const RecoveryAttempt& attempt, int accepted) const;
   Rigid3d Predict() const;
   /// Refines from `initial`, renders the result and compares it with `observed`.
   Hypothesis Evaluate(const Frame& frame, const Rigid3d& initial, const Segmentation& observed,
