@@ -16,6 +16,8 @@ void AddRunCommand(CLI::App& app, Action& run);
 void AddEvalCommand(CLI::App& app, Action& run);
 void AddReportCommand(CLI::App& app, Action& run);
 void AddCompareCommand(CLI::App& app, Action& run);
+/// Registers `fit` with its subcommand `ranker`.
+void AddFitCommand(CLI::App& app, Action& run);
 /// Registers `metrics` under the `bench` parent command.
 void AddBenchMetricsSubcommand(CLI::App& bench, Action& run);
 /// Registers `render` under the `bench` parent command.

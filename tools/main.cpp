@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   rrbench::tools::AddReportCommand(app, run);
   rrbench::tools::AddCompareCommand(app, run);
   rrbench::tools::AddRunCommand(app, run);
+  rrbench::tools::AddFitCommand(app, run);
   CLI::App* bench = app.add_subcommand("bench", "Measure the speed of rrbench's parts on fixed workloads");
   bench->require_subcommand(1);
   rrbench::tools::AddBenchRenderSubcommand(*bench, run);

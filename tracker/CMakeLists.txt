@@ -6,4 +6,4 @@ add_library(rrbench::tracker ALIAS rrbench_tracker)
 target_include_directories(rrbench_tracker PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rrbench_tracker
   PUBLIC rrbench::dataset
-  PRIVATE rrbench_build_options opencv_imgproc)
+  PRIVATE rrbench_build_options opencv_imgproc opencv_ml)

@@ -1,0 +1,142 @@
+// rrbench fit ranker: the Ranker's weights fitted to a tracker's logged recovery hypotheses.
+#include <iostream>
+#include <memory>
+
+#include "dataset/atomic_file.h"
+#include "dataset/input_error.h"
+#include "dataset/json_io.h"
+#include "metrics/ground_truth.h"
+#include "metrics/object_models.h"
+#include "metrics/ranker_samples.h"
+#include "metrics/results_loading.h"
+#include "tools/command.h"
+#include "tracker/ranker_fit.h"
+
+namespace rrbench::tools {
+
+namespace {
+
+struct Fold {
+  std::vector<std::array<double, 4>> features;
+  std::vector<bool> correct;
+  std::vector<double> logged;
+};
+
+nlohmann::ordered_json Weights(const RankerOptions& options) {
+  return {{"bias", options.bias},
+          {"weight_inliers", options.weight_inliers},
+          {"weight_free_space", options.weight_free_space},
+          {"weight_silhouette", options.weight_silhouette},
+          {"weight_color", options.weight_color}};
+}
+
+}  // namespace
+
+void AddFitCommand(CLI::App& app, Action& run) {
+  struct Options {
+    std::string bench, results, out, base;
+    double threshold = 0.1;
+    int max_model_points = 2000;
+    RankerFitOptions fit;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* fit = app.add_subcommand("fit", "Fit a tracker part to labelled logged work (tune on the dev preset only)");
+  fit->require_subcommand(1);
+  CLI::App* command = fit->add_subcommand(
+      "ranker", "Fit the Ranker's logistic weights to the recovery hypotheses logged in signals.recovery");
+  command->add_option("--bench", options->bench, "benchmark folder the results were tracked on (the dev preset)")
+      ->required();
+  command->add_option("--results", options->results, "results with signals.recovery (rrbench track's output)")
+      ->required();
+  command->add_option("--out", options->out, "ranker options JSON to write (a \"ranker\" block of a tracker config)")
+      ->required();
+  command->add_option("--base", options->base, "ranker options JSON whose other fields are kept (default: defaults)");
+  command->add_option("--threshold", options->threshold, "a hypothesis is correct: ADD-S < this * diameter")
+      ->capture_default_str();
+  command->add_option("--max-model-points", options->max_model_points, "model points for ADD-S")->capture_default_str();
+  command->add_option("--learning-rate", options->fit.learning_rate, "gradient descent step")->capture_default_str();
+  command->add_option("--iterations", options->fit.iterations, "gradient descent iterations")->capture_default_str();
+  command->add_option("--regularization", options->fit.regularization, "L2 weight")->capture_default_str();
+  command->footer(
+      "Labels every ranked hypothesis of the results' recovery logs by its refined pose's ADD-S\n"
+      "against the ground truth, fits cv::ml::LogisticRegression to the ranker's cues, writes the\n"
+      "weights as ranker options to OUT and prints the ROC AUC of the fitted and of the base weights:\n"
+      "on all samples, and two-fold across scenes (fit on odd scene ids, score even ones, and back).\n"
+      "Example:\n"
+      "  rrbench fit ranker --bench out/dev --results out/track_dev/rrtrack --out ranker_fitted.json");
+  command->callback([&run, options] {
+    run = [options] {
+      const metrics::GroundTruth truth = metrics::LoadGroundTruth(options->bench);
+      const metrics::MethodResults loaded = metrics::LoadResults(options->results);
+      const metrics::MatchedResults matched = metrics::MatchResults(loaded.results, truth, options->results);
+      metrics::ModelPointOptions points;
+      points.max_points = options->max_model_points;
+      const std::map<int, metrics::ObjectModel> models = metrics::LoadObjectModels(
+          std::filesystem::path(options->bench) / "models", metrics::RankerSampleObjects(truth, matched), points);
+      const std::vector<metrics::RankerSample> samples =
+          metrics::LabelRankerSamples(truth, models, matched, options->threshold, options->results);
+      RankerOptions base;
+      if (!options->base.empty()) base = RankerOptions::FromJson(ReadJsonFile(options->base), options->base);
+
+      Fold all, folds[2];
+      for (const metrics::RankerSample& sample : samples) {
+        for (Fold* fold : {&all, &folds[sample.scene_id % 2]}) {
+          fold->features.push_back(sample.features);
+          fold->correct.push_back(sample.correct);
+          fold->logged.push_back(sample.logged_score);
+        }
+      }
+      const RankerOptions fitted = FitRanker(all.features, all.correct, base, options->fit);
+      const auto auc = [](const Fold& fold, const RankerOptions& ranker) {
+        std::vector<double> scores;
+        for (const auto& features : fold.features) scores.push_back(RankerScore(ranker, features));
+        return metrics::RocAuc(scores, fold.correct);
+      };
+      // Two folds by scene: each fold scored by the weights fitted on the other.
+      std::vector<double> cross_scores, cross_base;
+      std::vector<bool> cross_labels;
+      bool cross_valid = true;
+      for (int k = 0; k < 2; ++k) {
+        const Fold& train = folds[1 - k];
+        const Fold& test = folds[k];
+        size_t positives = 0;
+        for (bool label : train.correct) positives += label;
+        if (positives == 0 || positives == train.correct.size() || test.features.empty()) {
+          cross_valid = false;
+          continue;
+        }
+        const RankerOptions fold_fit = FitRanker(train.features, train.correct, base, options->fit);
+        for (size_t i = 0; i < test.features.size(); ++i) {
+          cross_scores.push_back(RankerScore(fold_fit, test.features[i]));
+          cross_base.push_back(RankerScore(base, test.features[i]));
+          cross_labels.push_back(test.correct[i]);
+        }
+      }
+      size_t positives = 0;
+      for (bool label : all.correct) positives += label;
+      nlohmann::ordered_json report = {
+          {"bench", options->bench},
+          {"results", options->results},
+          {"fitter", "cv::ml::LogisticRegression (batch gradient descent, L2)"},
+          {"samples", samples.size()},
+          {"correct", positives},
+          {"threshold_fraction", options->threshold},
+          {"fitted", Weights(fitted)},
+          {"base", Weights(base)},
+          {"roc_auc_all",
+           {{"fitted", auc(all, fitted)}, {"base", auc(all, base)},
+            {"logged_score", metrics::RocAuc(all.logged, all.correct)}}}};
+      if (cross_valid) {
+        report["roc_auc_two_fold_by_scene"] = {{"fitted", metrics::RocAuc(cross_scores, cross_labels)},
+                                               {"base", metrics::RocAuc(cross_base, cross_labels)}};
+      } else {
+        report["roc_auc_two_fold_by_scene"] = nullptr;
+      }
+      WriteJsonFile(fitted.ToJson(), options->out);
+      std::cout << report.dump(2) << '\n';
+      return 0;
+    };
+  });
+}
+
+}  // namespace rrbench::tools
