@@ -175,6 +175,62 @@ Table RecoveryTable(const std::vector<MethodScores>& methods) {
   return table;
 }
 
+Table StateHonestyTable(const std::vector<MethodScores>& methods) {
+  Table table;
+  table.caption = "State honesty: frames per cell (ground truth correct / wrong / absent x tracker "
+                  "confident / lost), silent-failure, ghost and false-loss rates (%), bad stretches "
+                  "detected, median loss-detection delay (frames)";
+  table.label = "tab:state_honesty";
+  table.label_columns = 2;
+  table.header = {{{"Method"}, {"Family"}, {"Correct", false, 2}, {"Wrong", false, 2}, {"Absent", false, 2},
+                   {"Silent"}, {"Ghost"}, {"False loss"}, {"Detected"}, {"Delay"}},
+                  {{""}, {""}, {"conf."}, {"lost"}, {"conf."}, {"lost"}, {"conf."}, {"lost"},
+                   {"%"}, {"%"}, {"%"}, {"stretches"}, {"frames"}}};
+  const auto add_row = [&](const std::string& method, const std::string& family, const StateHonesty& h) {
+    table.rows.push_back({{method}, {family}, {std::to_string(h.correct_confident)}, {std::to_string(h.correct_lost)},
+                          {std::to_string(h.wrong_confident)}, {std::to_string(h.wrong_lost)},
+                          {std::to_string(h.absent_confident)}, {std::to_string(h.absent_lost)},
+                          {Format(h.silent_failure_rate, 1)}, {Format(h.ghost_rate, 1)},
+                          {Format(h.false_loss_rate, 1)},
+                          {std::to_string(h.detected_stretches) + "/" + std::to_string(h.stretches)},
+                          {Format(h.median_detection_delay, 1)}});
+  };
+  for (const MethodScores& m : methods) {
+    table.rules_before.push_back(table.rows.size());
+    bool first = true;
+    for (const std::string& family : m.families) {
+      const auto found = m.family_honesty.find(family);
+      if (found == m.family_honesty.end()) continue;
+      add_row(first ? m.method : "", family, found->second);
+      first = false;
+    }
+    add_row(first ? m.method : "", "MEAN", m.mean_honesty);
+  }
+  return table;
+}
+
+Table RecoveryFunnelTable(const std::string& method, const RecoveryFunnel& funnel,
+                          const std::vector<std::string>& families) {
+  Table table;
+  table.caption = "Recovery funnel, " + method + ": events whose reappearance window has recovery work, a "
+                  "candidate region on the target (IoU >= 0.5), a hypothesis within 0.1d before and after "
+                  "refinement, a correct accepted one";
+  table.label = "tab:recovery_funnel";
+  table.header = {{{"Family"}, {"Events"}, {"Work"}, {"Region"}, {"Before"}, {"After"}, {"Accepted"}}};
+  const auto add_row = [&](const std::string& name, const FunnelCounts& c) {
+    table.rows.push_back({{name}, {std::to_string(c.events)}, {std::to_string(c.with_work)},
+                          {std::to_string(c.region)}, {std::to_string(c.before)}, {std::to_string(c.after)},
+                          {std::to_string(c.accepted)}});
+  };
+  for (const std::string& family : families) {
+    const auto found = funnel.families.find(family);
+    if (found != funnel.families.end() && found->second.events > 0) add_row(family, found->second);
+  }
+  table.rules_before.push_back(table.rows.size());
+  add_row("all", funnel.all);
+  return table;
+}
+
 Table RuntimeTable(const std::string& method, const std::map<std::string, RuntimeGroup>& runtime) {
   Table table;
   table.caption = "Mean runtime per frame of each module (ms), " + method;

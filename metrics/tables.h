@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "metrics/aggregation.h"
+#include "metrics/recovery_funnel.h"
 #include "metrics/runtime.h"
 
 namespace rrbench::metrics {
@@ -43,6 +44,16 @@ Table SummaryTable(const std::vector<MethodScores>& methods);
 /// The paper's Table IV layout: one row per method with Success, ADD, ADD-S (post-recovery,
 /// printed as fractions as the paper does), median Delay (frames, lowest in bold) and FPS.
 Table RecoveryTable(const std::vector<MethodScores>& methods);
+
+/// State honesty (docs/metrics.md): per method, one row per family and a MEAN row (equal-weight
+/// rates, summed counts) with the six cells (frames), the silent-failure, ghost and false-loss
+/// rates (%), the bad stretches detected / all and the median loss-detection delay (frames).
+Table StateHonestyTable(const std::vector<MethodScores>& methods);
+
+/// The recovery funnel of one method (docs/metrics.md): per family and in all, the events whose
+/// reappearance window reached each stage of the logged recovery work.
+Table RecoveryFunnelTable(const std::string& method, const RecoveryFunnel& funnel,
+                          const std::vector<std::string>& families);
 
 /// Mean per-frame cost of each module for one method, one column per state group.
 Table RuntimeTable(const std::string& method, const std::map<std::string, RuntimeGroup>& runtime);

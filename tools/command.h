@@ -18,6 +18,8 @@ void AddReportCommand(CLI::App& app, Action& run);
 void AddCompareCommand(CLI::App& app, Action& run);
 /// Registers `diagnose` and its subcommands (`refiner`).
 void AddDiagnoseCommand(CLI::App& app, Action& run);
+/// Registers `fit` with its subcommand `ranker`.
+void AddFitCommand(CLI::App& app, Action& run);
 /// Registers `metrics` under the `bench` parent command.
 void AddBenchMetricsSubcommand(CLI::App& bench, Action& run);
 /// Registers `render` under the `bench` parent command.
