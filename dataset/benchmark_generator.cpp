@@ -17,6 +17,7 @@
 #include "dataset/input_error.h"
 #include "dataset/json_io.h"
 #include "dataset/mesh_io.h"
+#include "dataset/motion_profile.h"
 #include "dataset/random.h"
 #include "dataset/scenario_builder.h"
 
@@ -203,9 +204,11 @@ BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const
     }
     if (options.contact_sheets) WriteImageAtomically(video.scene_dir / "contact_sheet.png", MakeContactSheet(video.scene_dir));
   }
+  const nlohmann::ordered_json profiles = ComputeMotionProfiles(out, info);
   for (FamilyInfo& family : info.families) {
     std::sort(family.obj_ids.begin(), family.obj_ids.end());
     family.extra["frames"] = frames_per_family[family.name];
+    family.extra["motion_profile"] = profiles.at(family.name);
   }
   info.extra["franka_max_grasp_error_m"] = max_grasp_error;
 

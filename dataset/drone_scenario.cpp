@@ -1,19 +1,20 @@
-// Agile drone: a quadcopter flies laps of a ring-gate course (linear, orbital or figure-eight)
-// under speed and acceleration limits; a hand-held camera follows it with lag and shake, so it
-// leaves the view and comes back, and gates and pillars hide it (docs/scenarios.md).
+// Agile drone: a quadcopter flies laps of a ring-gate course (linear, orbital or figure-eight) on
+// a minimum-snap trajectory under speed, acceleration and body-rate limits, its attitude from
+// differential flatness; a hand-held camera follows it with lag and shake, so it leaves the view
+// and comes back, and gates and pillars hide it (docs/scenarios.md).
 #include <algorithm>
 #include <cmath>
 
 #include "dataset/input_error.h"
+#include "dataset/min_snap_trajectory.h"
 #include "dataset/primitive_meshes.h"
+#include "dataset/quadrotor_attitude.h"
 #include "dataset/random.h"
 #include "dataset/scenario_builder.h"
-#include "dataset/timed_path.h"
 
 namespace rrbench {
 namespace {
 
-constexpr double kGravity = 9.81;
 constexpr double kGateCentreHeight = 1.5;  // ring_gate's ring centre above its post's foot
 
 struct Course {
@@ -64,20 +65,6 @@ Course MakeCourse(const std::string& layout, const DroneScript& drone, Rng& rng)
   return course;
 }
 
-// Body orientation of a quadcopter: thrust along the acceleration plus gravity, nose along the
-// horizontal velocity.
-Eigen::Matrix3d Attitude(const Eigen::Vector3d& velocity, const Eigen::Vector3d& acceleration, double previous_heading,
-                         double& heading) {
-  const Eigen::Vector3d thrust = acceleration + Eigen::Vector3d(0, 0, kGravity);
-  const Eigen::Vector3d z = thrust.normalized();
-  heading = velocity.head<2>().norm() > 0.3 ? std::atan2(velocity.y(), velocity.x()) : previous_heading;
-  const Eigen::Vector3d course(std::cos(heading), std::sin(heading), 0.0);
-  const Eigen::Vector3d y = z.cross(course).normalized();
-  Eigen::Matrix3d rotation;
-  rotation << y.cross(z), y, z;
-  return rotation;
-}
-
 // Smooth hand-held shake: a sum of three sines per axis, scaled to `stddev` radians.
 struct Shake {
   std::array<std::array<double, 3>, 3> frequency{}, phase{};
@@ -109,18 +96,31 @@ void BuildDroneVideo(const ScenarioScript& script, const VideoSpec& spec, uint64
     throw InputError(file, "videos[].layout", "expected linear, orbital or figure_eight (got \"" + layout + "\")");
   }
   const Course course = MakeCourse(layout, drone, rng);
-  const TimedPath path(course.waypoints, true, drone.limits);
+  // The roll-pitch rate and the yaw rate share the body-rate bound: |omega|^2 = tilt rate^2 + yaw rate^2.
+  const double body_rate = drone.max_body_rate_deg_s * M_PI / 180.0, yaw_rate = drone.max_yaw_rate_deg_s * M_PI / 180.0;
+  const FlightLimits limits{drone.limits, std::sqrt(body_rate * body_rate - yaw_rate * yaw_rate)};
+  const MinSnapTrajectory path(course.waypoints, limits);
   const double dt = 1.0 / script.frame_rate_hz;
   const double start_time = rng.Uniform(0.0, path.Duration());
 
-  // The drone's poses.
+  // The drone's poses: thrust along a + g, the nose following the velocity at a bounded yaw rate,
+  // settled for two seconds before the first frame.
   std::vector<Rigid3d> world_from_drone(frames);
-  double heading = 0.0;
+  HeadingFollower::Options heading_options;
+  heading_options.max_yaw_rate = yaw_rate;
+  constexpr int kHeadingSteps = 8;  // integration steps per frame
+  constexpr double kSettle = 2.0;
+  const Eigen::Vector3d settle_velocity = path.Velocity(start_time - kSettle);
+  HeadingFollower heading(std::atan2(settle_velocity.y(), settle_velocity.x()), heading_options);
+  const int settle_steps = static_cast<int>(std::round(kSettle / dt)) * kHeadingSteps;
+  const double step = dt / kHeadingSteps;
+  for (int k = 1; k <= settle_steps; ++k) heading.Step(path.Velocity(start_time - kSettle + k * step), step);
   for (int f = 0; f < frames; ++f) {
     const double t = start_time + f * dt;
-    const Eigen::Vector3d velocity = path.Velocity(t, 0.02), acceleration = path.Acceleration(t, 0.05);
-    const Eigen::Matrix3d attitude = Attitude(velocity, acceleration, heading, heading);
-    world_from_drone[f] = Rigid3d(attitude, path.Position(t));
+    if (f > 0) {
+      for (int k = 1; k <= kHeadingSteps; ++k) heading.Step(path.Velocity(t - dt + k * step), step);
+    }
+    world_from_drone[f] = Rigid3d(FlatAttitude(path.Acceleration(t), heading.heading()), path.Position(t));
   }
 
   // Ground, gates facing along the path, pillars between the operator and the course.

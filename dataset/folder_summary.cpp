@@ -9,6 +9,7 @@
 #include "dataset/benchmark_info.h"
 #include "dataset/bop_models.h"
 #include "dataset/mesh_io.h"
+#include "dataset/motion_profile.h"
 #include "dataset/bop_scene.h"
 #include "dataset/episodes.h"
 #include "dataset/input_error.h"
@@ -167,6 +168,7 @@ Json SummarizeBenchmark(const fs::path& path) {
   summary["models"] = models;
   summary["total"] = {{"objects", all_objects.size()}, {"videos", total_videos}, {"episodes", total_episodes},
                       {"events", total_events}, {"frames", total_frames}, {"event_kinds", total_kinds}};
+  summary["motion_profile"] = BenchmarkMotionProfiles(path, info);
   return summary;
 }
 
@@ -345,6 +347,9 @@ std::string SummaryToMarkdown(const nlohmann::ordered_json& summary) {
         text += "| " + Cell(model["obj_id"]) + " | " + Cell(model["name"]) + " | " + Cell(model["vertices"]) + " | " +
                 Cell(model["triangles"]) + " | " + Cell(model["diameter_mm"]) + " |\n";
       }
+    }
+    if (summary.contains("motion_profile")) {
+      text += "\n## Motion profile\n\n" + MotionProfilesToMarkdown(summary["motion_profile"]);
     }
   } else if (kind == "dataset") {
     text += "# BOP dataset " + Cell(summary["path"]) + "\n\n";

@@ -22,7 +22,7 @@ constexpr const char* kRecordFolder = ".rrbench_frames";
 /// Part of every frame's signature, so that resuming never keeps frames of another output:
 /// bump it whenever the same scene description renders to other bytes (renderer, sensor
 /// models, image writers).
-constexpr int kRecordVersion = 1;
+constexpr int kRecordVersion = 2;  // 2: drones on minimum-snap trajectories
 
 /// FNV-1a over everything that determines the output bytes.
 class Signature {

@@ -52,7 +52,8 @@ void ReadCamera(const JsonReader& reader, CameraScript& camera) {
 
 void ReadAnnotation(const JsonReader& reader, EventAnnotationOptions& options, const std::string& file) {
   reader.RejectUnknownKeys({"lost_below", "visible_above", "min_pixels", "min_lost_frames", "well_visible_above",
-                            "well_visible_pixels", "well_visible_frames", "out_of_view_share"});
+                            "well_visible_pixels", "well_visible_frames", "out_of_view_share",
+                            "frames_after_reappear"});
   if (reader.Has("lost_below")) options.lost_below = reader["lost_below"].Number();
   if (reader.Has("visible_above")) options.visible_above = reader["visible_above"].Number();
   if (reader.Has("min_pixels")) options.min_pixels = reader["min_pixels"].Int();
@@ -61,6 +62,7 @@ void ReadAnnotation(const JsonReader& reader, EventAnnotationOptions& options, c
   if (reader.Has("well_visible_pixels")) options.well_visible_pixels = reader["well_visible_pixels"].Int();
   if (reader.Has("well_visible_frames")) options.well_visible_frames = reader["well_visible_frames"].Int();
   if (reader.Has("out_of_view_share")) options.out_of_view_share = reader["out_of_view_share"].Number();
+  if (reader.Has("frames_after_reappear")) options.frames_after_reappear = reader["frames_after_reappear"].Int();
   options.Check(file + ": " + reader.path());
 }
 
@@ -82,7 +84,8 @@ void ReadFranka(const JsonReader& reader, FrankaScript& script) {
 }
 
 void ReadDrone(const JsonReader& reader, DroneScript& script) {
-  reader.RejectUnknownKeys({"frames", "drones", "layouts", "gates", "max_speed", "max_acceleration", "course_radius",
+  reader.RejectUnknownKeys({"frames", "drones", "layouts", "gates", "max_speed", "max_acceleration",
+                            "max_body_rate_deg_s", "max_yaw_rate_deg_s", "course_radius",
                             "flight_height", "pillars", "camera_lag_s", "shake_deg", "camera_height"});
   if (reader.Has("frames")) script.frames = ReadIntRange(reader["frames"]);
   if (script.frames[0] < 2) reader["frames"].Fail("expected at least 2 frames");
@@ -102,6 +105,12 @@ void ReadDrone(const JsonReader& reader, DroneScript& script) {
   if (reader.Has("max_acceleration")) script.limits.max_acceleration = reader["max_acceleration"].Number();
   if (!(script.limits.max_speed > 0.0)) reader["max_speed"].Fail("expected a positive speed in m/s");
   if (!(script.limits.max_acceleration > 0.0)) reader["max_acceleration"].Fail("expected a positive acceleration in m/s^2");
+  if (reader.Has("max_body_rate_deg_s")) script.max_body_rate_deg_s = reader["max_body_rate_deg_s"].Number();
+  if (reader.Has("max_yaw_rate_deg_s")) script.max_yaw_rate_deg_s = reader["max_yaw_rate_deg_s"].Number();
+  if (!(script.max_yaw_rate_deg_s > 0.0)) reader["max_yaw_rate_deg_s"].Fail("expected a positive rate in deg/s");
+  if (!(script.max_body_rate_deg_s > script.max_yaw_rate_deg_s)) {
+    reader["max_body_rate_deg_s"].Fail("expected a rate in deg/s above max_yaw_rate_deg_s");
+  }
   if (reader.Has("course_radius")) script.course_radius = ReadRange(reader["course_radius"]);
   if (script.course_radius.low <= 0.0) reader["course_radius"].Fail("expected a positive radius");
   if (reader.Has("flight_height")) script.flight_height = ReadRange(reader["flight_height"]);
@@ -246,7 +255,7 @@ Preset ReadPreset(const std::filesystem::path& path) {
 }
 
 std::filesystem::path ResolvePresetPath(const std::string& name_or_path) {
-  if (name_or_path == "mini" || name_or_path == "full") {
+  if (name_or_path == "mini" || name_or_path == "dev" || name_or_path == "full") {
     return std::filesystem::path(RRBENCH_SCENES_DIR) / (name_or_path + ".json");
   }
   return name_or_path;

@@ -51,6 +51,8 @@ struct DroneScript {
   std::vector<std::string> layouts = {"linear", "orbital", "figure_eight"};
   std::array<int, 2> gates = {5, 8};
   MotionLimits limits = {7.0, 15.0};
+  double max_body_rate_deg_s = 400.0;   ///< bound on the body's angular speed, deg/s
+  double max_yaw_rate_deg_s = 200.0;    ///< bound on the heading's rate, deg/s (< max_body_rate_deg_s)
   Range course_radius = {2.0, 4.0};      ///< orbital radius, half length of the figure eight or line
   Range flight_height = {1.0, 2.5};
   int pillars = 3;                       ///< occluding pillars near the course
@@ -105,7 +107,7 @@ struct PresetFamily {
   std::vector<VideoSpec> videos;
 };
 
-/// A benchmark preset (scenes/mini.json, scenes/full.json).
+/// A benchmark preset (scenes/mini.json, scenes/dev.json, scenes/full.json).
 struct Preset {
   std::string name;
   uint64_t seed = 0;
@@ -120,7 +122,7 @@ ScenarioScript ReadScenarioScript(const std::filesystem::path& path);
 /// Reads a preset and the scripts it names (paths relative to the preset's folder).
 Preset ReadPreset(const std::filesystem::path& path);
 
-/// The preset file for `name_or_path`: "mini" and "full" resolve to the installed scenes/
+/// The preset file for `name_or_path`: "mini", "dev" and "full" resolve to the installed scenes/
 /// folder, anything else is a path.
 std::filesystem::path ResolvePresetPath(const std::string& name_or_path);
 

@@ -39,6 +39,7 @@ void EventAnnotationOptions::Check(const std::string& source) const {
   };
   count(min_lost_frames, "min_lost_frames");
   count(well_visible_frames, "well_visible_frames");
+  count(frames_after_reappear, "frames_after_reappear");
   if (min_pixels < 0 || well_visible_pixels < 0) throw InputError(source, "min_pixels", "expected a pixel count >= 0");
 }
 
@@ -79,7 +80,8 @@ std::vector<LostReappearEvent> FindEvents(const std::vector<VisibilitySample>& s
         if (MostlyOutOfView(*range[k])) ++out_of_view;
         if (range[k]->px_count_visib == 0) fully_hidden = true;
       }
-      if (lost >= options.min_lost_frames) {
+      const bool window_fits = range[i]->image_id + options.frames_after_reappear - 1 <= episode.last_image;
+      if (lost >= options.min_lost_frames && window_fits) {
         LostReappearEvent event;
         event.event_id = first_event_id + static_cast<int>(events.size());
         event.obj_id = episode.obj_id;

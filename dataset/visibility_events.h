@@ -37,6 +37,10 @@ struct EventAnnotationOptions {
   /// Of the lost images, the share where less than half of the silhouette lies inside the image
   /// at which the event counts as out_of_view rather than an occlusion.
   double out_of_view_share = 0.5;
+  /// An event is annotated only when the episode holds at least this many images from its
+  /// reappearance on (the reappearance image included), so that the metrics' success window
+  /// (`rrbench eval --event-window`, 10) lies inside the episode; later events are left out.
+  int frames_after_reappear = 10;
 
   /// Throws InputError (naming `source`) for a threshold outside [0, 1], lost_below >
   /// visible_above, or a count below 1.
@@ -53,7 +57,8 @@ bool FindEpisode(const std::vector<VisibilitySample>& samples, const EventAnnota
 /// hysteresis band between lost and visible neither make nor break a gap). `last_visible_image`
 /// is the visible image before the gap, `reappear_image` the visible image after it. Kind: out_of_view when the object is mostly outside the image in at least
 /// `out_of_view_share` of the lost images; else full_occlusion when some lost image shows no
-/// pixel of it; else partial_occlusion. Events get ids from `first_event_id` on.
+/// pixel of it; else partial_occlusion. Events whose reappearance image is followed by fewer than
+/// `frames_after_reappear` - 1 images of the episode are left out. Events get ids from `first_event_id` on.
 std::vector<LostReappearEvent> FindEvents(const std::vector<VisibilitySample>& samples, const EpisodeInfo& episode,
                                           const EventAnnotationOptions& options, int first_event_id = 0);
 

@@ -22,7 +22,7 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand("generate", "Generate a benchmark: render every video of a preset into BOP episode folders");
-  command->add_option("--preset", options->preset, "mini, full, or a preset file (scenes/*.json)")->capture_default_str();
+  command->add_option("--preset", options->preset, "mini, dev, full, or a preset file (scenes/*.json)")->capture_default_str();
   command->add_option("--out", options->out, "benchmark folder to create (or to resume)")->required();
   command->add_option("--seed", options->seed, "replaces the preset's seed");
   command->add_option("--jobs", options->jobs, "videos generated at once (each uses cores / jobs render threads)")

@@ -6,7 +6,9 @@
 
 #include "dataset/atomic_file.h"
 #include "dataset/benchmark_generator.h"
+#include "dataset/benchmark_info.h"
 #include "dataset/json_io.h"
+#include "dataset/motion_profile.h"
 #include "metrics/evaluation.h"
 #include "metrics/report.h"
 #include "metrics/tables.h"
@@ -91,6 +93,8 @@ void AddRunCommand(CLI::App& app, Action& run) {
                << "Benchmark: `" << bench.string() << "` (`rrbench info " << bench.string() << "` prints its Table I).\n\n"
                << "## Table II\n\n" << metrics::ToMarkdown(output.accuracy) << "\n"
                << "## Recovery (Table IV)\n\n" << metrics::ToMarkdown(output.recovery) << "\n"
+               << "## Motion profile\n\n"
+               << MotionProfilesToMarkdown(BenchmarkMotionProfiles(bench, ReadBenchmarkInfo(bench))) << "\n"
                << "## Files\n\n";
       for (const std::filesystem::path& file : output.written) {
         const std::string relative = std::filesystem::relative(file, out).string();

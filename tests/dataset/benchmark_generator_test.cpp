@@ -110,6 +110,11 @@ TEST_CASE("The mini preset is byte-identical across two runs", "[benchmark_gener
   int episodes = 0;
   for (const FamilyInfo& family : info.families) episodes += family.episodes;
   CHECK(episodes == 6);  // every object of the mini preset becomes well visible
+  for (const FamilyInfo& family : info.families) {
+    INFO(family.name);
+    CHECK(family.events >= 1);  // so that the demo's recovery table says something
+    CHECK(family.extra.contains("motion_profile"));
+  }
 }
 
 TEST_CASE("Generation refuses a folder that holds something else", "[benchmark_generator]") {

@@ -34,6 +34,21 @@ TEST_CASE("The shipped presets and scripts read", "[scenario_script]") {
   CHECK(videos == 22);  // the paper's Table I
   const Preset mini = ReadPreset(kScenes / "mini.json");
   CHECK(mini.families.size() == 3);
+  // dev: the full preset's families, objects and layouts under another seed.
+  const Preset dev = ReadPreset(ResolvePresetPath("dev"));
+  CHECK(dev.name == "dev");
+  CHECK(dev.seed != full.seed);
+  REQUIRE(dev.families.size() == full.families.size());
+  for (size_t f = 0; f < full.families.size(); ++f) {
+    CHECK(dev.families[f].script.family == full.families[f].script.family);
+    CHECK(dev.families[f].script.source.filename() == full.families[f].script.source.filename());
+    REQUIRE(dev.families[f].videos.size() == full.families[f].videos.size());
+    for (size_t v = 0; v < full.families[f].videos.size(); ++v) {
+      CHECK(dev.families[f].videos[v].objects == full.families[f].videos[v].objects);
+      CHECK(dev.families[f].videos[v].layout == full.families[f].videos[v].layout);
+      CHECK(dev.families[f].videos[v].frames == full.families[f].videos[v].frames);
+    }
+  }
   const ScenarioScript drone = ReadScenarioScript(kScenes / "drone" / "gates.json");
   CHECK(drone.drone.limits.max_speed == 7.0);
   CHECK(drone.drone.limits.max_acceleration == 15.0);

@@ -36,6 +36,13 @@ EpisodeInfo Episode(const std::vector<VisibilitySample>& samples) {
   return episode;
 }
 
+// The default rules, but events count up to the episode's last image: these timelines are short.
+EventAnnotationOptions AnyWindow() {
+  EventAnnotationOptions options;
+  options.frames_after_reappear = 1;
+  return options;
+}
+
 TEST_CASE("Episodes start at the first well-visible run of images", "[visibility_events]") {
   const auto samples = Timeline("oohVhVVVVoooVV");
   const EpisodeInfo episode = Episode(samples);
@@ -48,7 +55,7 @@ TEST_CASE("Episodes start at the first well-visible run of images", "[visibility
 TEST_CASE("Events get their frames and kind from the lost images", "[visibility_events]") {
   SECTION("a full occlusion") {
     const auto samples = Timeline("VVVVhoooohVVV");
-    const auto events = FindEvents(samples, Episode(samples), EventAnnotationOptions(), 7);
+    const auto events = FindEvents(samples, Episode(samples), AnyWindow(), 7);
     REQUIRE(events.size() == 1);
     CHECK(events[0].event_id == 7);
     CHECK(events[0].last_visible_image == 13);
@@ -59,7 +66,7 @@ TEST_CASE("Events get their frames and kind from the lost images", "[visibility_
   }
   SECTION("a partial occlusion never hides it completely") {
     const auto samples = Timeline("VVVVpppppVVV");
-    const auto events = FindEvents(samples, Episode(samples), EventAnnotationOptions());
+    const auto events = FindEvents(samples, Episode(samples), AnyWindow());
     REQUIRE(events.size() == 1);
     CHECK(events[0].kind == EventKind::kPartialOcclusion);
     CHECK(events[0].last_visible_image == 13);
@@ -67,27 +74,43 @@ TEST_CASE("Events get their frames and kind from the lost images", "[visibility_
   }
   SECTION("leaving the image is out_of_view") {
     const auto samples = Timeline("VVVVxxxxxoVV");
-    const auto events = FindEvents(samples, Episode(samples), EventAnnotationOptions());
+    const auto events = FindEvents(samples, Episode(samples), AnyWindow());
     REQUIRE(events.size() == 1);
     CHECK(events[0].kind == EventKind::kOutOfView);
   }
   SECTION("short dips and hysteresis make no event") {
     const auto samples = Timeline("VVVVooVVVhhhhVVV");
-    CHECK(FindEvents(samples, Episode(samples), EventAnnotationOptions()).empty());
+    CHECK(FindEvents(samples, Episode(samples), AnyWindow()).empty());
   }
   SECTION("no reappearance, no event") {
     const auto samples = Timeline("VVVVoooooooo");
-    CHECK(FindEvents(samples, Episode(samples), EventAnnotationOptions()).empty());
+    CHECK(FindEvents(samples, Episode(samples), AnyWindow()).empty());
   }
   SECTION("two events in one episode") {
     const auto samples = Timeline("VVVoooVVVxxxxVV");
-    const auto events = FindEvents(samples, Episode(samples), EventAnnotationOptions());
+    const auto events = FindEvents(samples, Episode(samples), AnyWindow());
     REQUIRE(events.size() == 2);
     CHECK(events[0].reappear_image == 16);
     CHECK(events[1].last_visible_image == 18);
     CHECK(events[1].kind == EventKind::kOutOfView);
     CHECK(events[1].event_id == 1);
   }
+}
+
+TEST_CASE("Events whose success window runs past the episode's end are left out", "[visibility_events]") {
+  // Reappears at image 19; the episode ends at 19 + 9 = 28 in the first timeline, at 27 in the second.
+  const auto fits = Timeline("VVVVoooooVVVVVVVVVV");
+  const auto short_by_one = Timeline("VVVVoooooVVVVVVVVV");
+  EventAnnotationOptions options;
+  REQUIRE(options.frames_after_reappear == 10);
+  const auto kept = FindEvents(fits, Episode(fits), options);
+  REQUIRE(kept.size() == 1);
+  CHECK(kept[0].reappear_image == 19);
+  CHECK(FindEvents(short_by_one, Episode(short_by_one), options).empty());
+  options.frames_after_reappear = 9;
+  CHECK(FindEvents(short_by_one, Episode(short_by_one), options).size() == 1);
+  options.frames_after_reappear = 0;
+  CHECK_THROWS_AS(options.Check(), InputError);
 }
 
 TEST_CASE("Bad annotation options are rejected", "[visibility_events]") {
