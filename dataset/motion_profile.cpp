@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "dataset/input_error.h"
 
 namespace rrbench {
 namespace {
@@ -117,29 +116,31 @@ MotionSamples EpisodeMotion(const BopScene& scene, const EpisodeInfo& episode) {
   int previous_image = 0;
   for (int image = episode.first_image; image <= episode.last_image; ++image) {
     const auto gt = scene.gt.find(image);
-    const auto info = scene.gt_info.find(image);
-    const bool present = gt != scene.gt.end() && episode.gt_index < static_cast<int>(gt->second.size()) &&
-                         info != scene.gt_info.end() && episode.gt_index < static_cast<int>(info->second.size());
-    if (!present) {
+    if (gt == scene.gt.end() || episode.gt_index >= static_cast<int>(gt->second.size())) {
       previous_pose = nullptr;
       continue;
     }
+    const auto info = scene.gt_info.find(image);
+    const GtInfo* visibility = info != scene.gt_info.end() && episode.gt_index < static_cast<int>(info->second.size())
+                                   ? &info->second[episode.gt_index]
+                                   : nullptr;
     const GtPose& pose = gt->second[episode.gt_index];
-    const GtInfo& visibility = info->second[episode.gt_index];
-    samples.visib_fract.push_back(visibility.visib_fract);
-    if (HasVisibleBox(visibility)) {
-      samples.box_px.push_back(std::sqrt(static_cast<double>(visibility.bbox_visib[2]) * visibility.bbox_visib[3]));
+    if (visibility != nullptr) {
+      samples.visib_fract.push_back(visibility->visib_fract);
+      if (HasVisibleBox(*visibility)) {
+        samples.box_px.push_back(std::sqrt(static_cast<double>(visibility->bbox_visib[2]) * visibility->bbox_visib[3]));
+      }
     }
     if (previous_pose != nullptr && previous_image == image - 1) {
       samples.rotation_deg.push_back(
           RotationAngleDeg(pose.cam_from_obj.rotation * previous_pose->cam_from_obj.rotation.transpose()));
       samples.translation_m.push_back((pose.cam_from_obj.translation - previous_pose->cam_from_obj.translation).norm());
-      if (HasVisibleBox(visibility) && HasVisibleBox(*previous_info)) {
-        samples.image_motion_px.push_back((BoxCentre(visibility.bbox_visib) - BoxCentre(previous_info->bbox_visib)).norm());
+      if (visibility != nullptr && previous_info != nullptr && HasVisibleBox(*visibility) && HasVisibleBox(*previous_info)) {
+        samples.image_motion_px.push_back((BoxCentre(visibility->bbox_visib) - BoxCentre(previous_info->bbox_visib)).norm());
       }
     }
     previous_pose = &pose;
-    previous_info = &visibility;
+    previous_info = visibility;
     previous_image = image;
   }
   return samples;
@@ -155,9 +156,6 @@ nlohmann::ordered_json ComputeMotionProfiles(const fs::path& bench_dir, const Be
       std::snprintf(name, sizeof(name), "%06d", scene_id);
       const fs::path scene_dir = bench_dir / family.name / name;
       const BopScene scene = ReadBopScene(scene_dir);
-      if (scene.gt_info.empty()) {
-        throw InputError((scene_dir / "scene_gt_info.json").string(), "", "expected the file (the motion profile needs it)");
-      }
       for (const EpisodeInfo& episode : ReadSceneEpisodes(scene_dir).episodes) {
         const MotionSamples samples = EpisodeMotion(scene, episode);
         pooled.Append(samples);

@@ -46,7 +46,8 @@ struct MotionSamples {
 };
 
 /// The samples of one episode of a scene (its gt_index, images first_image..last_image).
-/// Images without a ground-truth entry for the instance are skipped. Needs scene.gt_info.
+/// Images without a ground-truth entry for the instance are skipped; without scene_gt_info
+/// entries (a BOP scene may lack the file) only rotation and translation are measured.
 MotionSamples EpisodeMotion(const BopScene& scene, const EpisodeInfo& episode);
 
 /// Profile of every family of a benchmark from its scene folders: {"family": {..profile..,

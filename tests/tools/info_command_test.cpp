@@ -85,6 +85,13 @@ TEST_CASE("info prints a benchmark's Table I counted from its scene folders", "[
   CHECK(summary["total"]["objects"] == 2);
   const auto markdown = RunRrbench("info " + Quote(temporary.path()));
   CHECK_THAT(markdown.out, Catch::Contains("| dingo | 2 | 2 | 4 | 2 |"));
+  // The motion profile, computed from the scene folders (this benchmark.json has none); the
+  // objects stand still and the scenes have no scene_gt_info.json.
+  REQUIRE(summary.contains("motion_profile"));
+  CHECK(summary["motion_profile"]["dingo"]["rotation_deg"]["count"] == 8);  // 4 episodes x 2 pairs
+  CHECK(summary["motion_profile"]["dingo"]["translation_m"]["max"] == 0.0);
+  CHECK(summary["motion_profile"]["dingo"]["episodes"].size() == 4);
+  CHECK_THAT(markdown.out, Catch::Contains("## Motion profile"));
 }
 
 TEST_CASE("info summarises results files", "[info]") {
