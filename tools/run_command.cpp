@@ -6,7 +6,9 @@
 
 #include "dataset/core/atomic_file.h"
 #include "dataset/generator/benchmark_generator.h"
+#include "dataset/bop/benchmark_info.h"
 #include "dataset/core/json_io.h"
+#include "dataset/bop/motion_profile.h"
 #include "metrics/evaluation.h"
 #include "metrics/report.h"
 #include "metrics/tables.h"
@@ -92,6 +94,8 @@ void AddRunCommand(CLI::App& app, Action& run) {
                << "## Table II\n\n" << metrics::ToMarkdown(output.accuracy) << "\n"
                << "## Recovery (Table IV)\n\n" << metrics::ToMarkdown(output.recovery) << "\n"
                << "## State honesty\n\n" << metrics::ToMarkdown(output.state_honesty) << "\n"
+               << "## Motion profile\n\n"
+               << MotionProfilesToMarkdown(BenchmarkMotionProfiles(bench, ReadBenchmarkInfo(bench))) << "\n"
                << "## Files\n\n";
       for (const std::filesystem::path& file : output.written) {
         const std::string relative = std::filesystem::relative(file, out).string();

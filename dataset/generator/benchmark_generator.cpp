@@ -17,6 +17,7 @@
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 #include "dataset/core/mesh_io.h"
+#include "dataset/bop/motion_profile.h"
 #include "dataset/core/random.h"
 #include "dataset/scenarios/scenario_builder.h"
 
@@ -248,6 +249,8 @@ BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const
   RenderVideos(videos, options);
   std::map<int, std::string> tracked;  // obj_id -> asset name
   BenchmarkInfo info = AnnotateVideos(preset, seed, videos, options, tracked);
+  const nlohmann::ordered_json profiles = ComputeMotionProfiles(out, info);
+  for (FamilyInfo& family : info.families) family.extra["motion_profile"] = profiles.at(family.name);
   WriteModels(tracked, assets, out);
   WriteBenchmarkInfo(info, out);
   return info;
