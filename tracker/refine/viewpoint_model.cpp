@@ -150,6 +150,125 @@ std::vector<MeshEdge> MeshEdges(const Mesh& mesh) {
   return edges;
 }
 
+/// A contour point of one view before the view's subset is chosen.
+struct ContourCandidate {
+  Eigen::Vector3d point_in_obj;
+  Eigen::Vector2d normal;
+  Eigen::Vector3d front_normal, back_normal;  // zero on a smooth limb
+};
+
+/// The contour candidates of the view `cam_from_obj` rendered as `depth` (object alone, size x size).
+std::vector<ContourCandidate> ContourCandidates(const Mesh& mesh, const std::vector<MeshEdge>& edges,
+                                                const std::vector<Eigen::Vector3d>& triangle_normals,
+                                                const Rigid3d& cam_from_obj, const Intrinsics& intrinsics,
+                                                const cv::Mat& depth) {
+  const int size = intrinsics.width;
+  const Eigen::Matrix3d obj_from_cam_rotation = cam_from_obj.rotation.transpose();
+  cv::Mat mask;
+  cv::compare(depth, 0.0, mask, cv::CMP_GT);
+  // Contour: points on the mesh's silhouette edges (between a triangle facing the camera and
+  // one facing away) whose projection lies on the boundary of the rendered mask, so they are
+  // exact 3D edge points that project correctly from neighbouring viewpoints too. The outward
+  // normal is perpendicular to the projected edge, on the side where the blurred mask falls.
+  cv::Mat boundary(size, size, CV_8U, cv::Scalar(0));
+  for (int y = 1; y < size - 1; ++y) {
+    for (int x = 1; x < size - 1; ++x) {
+      if (mask.at<uchar>(y, x) &&
+          !(mask.at<uchar>(y - 1, x) && mask.at<uchar>(y + 1, x) && mask.at<uchar>(y, x - 1) &&
+            mask.at<uchar>(y, x + 1))) {
+        boundary.at<uchar>(y, x) = 255;
+      }
+    }
+  }
+  cv::dilate(boundary, boundary, cv::Mat::ones(3, 3, CV_8U));
+  cv::Mat soft;
+  mask.convertTo(soft, CV_32F, 1.0 / 255.0);
+  cv::GaussianBlur(soft, soft, cv::Size(7, 7), 1.5);
+  cv::Mat gradient_x, gradient_y;
+  cv::Sobel(soft, gradient_x, CV_32F, 1, 0, 3);
+  cv::Sobel(soft, gradient_y, CV_32F, 0, 1, 3);
+  const Eigen::Vector3d camera_in_obj = -(obj_from_cam_rotation * cam_from_obj.translation);
+  std::vector<char> facing(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    facing[t] = triangle_normals[t].dot(camera_in_obj - mesh.vertices[mesh.triangles[t][0]]) > 0.0;
+  }
+  std::vector<ContourCandidate> contour;
+  for (const MeshEdge& edge : edges) {
+    if (edge.triangles[1] >= 0 && facing[edge.triangles[0]] == facing[edge.triangles[1]]) continue;
+    const Eigen::Vector3d a = mesh.vertices[edge.vertices[0]], b = mesh.vertices[edge.vertices[1]];
+    const Eigen::Vector3d a_in_cam = cam_from_obj * a, b_in_cam = cam_from_obj * b;
+    const Eigen::Vector2d pa = intrinsics.Project(a_in_cam), pb = intrinsics.Project(b_in_cam);
+    const double length_px = (pb - pa).norm();
+    if (length_px < 1e-6) continue;
+    Eigen::Vector2d perpendicular((pb - pa).y() / length_px, -(pb - pa).x() / length_px);
+    const int samples_on_edge = std::max(1, static_cast<int>(std::ceil(length_px)));
+    for (int i = 0; i < samples_on_edge; ++i) {
+      const double f = (i + 0.5) / samples_on_edge;
+      const Eigen::Vector2d p = pa + f * (pb - pa);
+      const int x = static_cast<int>(std::floor(p.x() + 0.5));
+      const int y = static_cast<int>(std::floor(p.y() + 0.5));
+      if (x < 1 || y < 1 || x >= size - 1 || y >= size - 1 || !boundary.at<uchar>(y, x)) continue;
+      const Eigen::Vector3d point_in_cam = a_in_cam + f * (b_in_cam - a_in_cam);
+      // Visibility against the rendered depth around the point. On a smooth limb (a small
+      // dihedral angle) the visible edge is farther than its inner neighbours, so it is tested
+      // against the farthest of them. A sharp edge must be as near as the nearest: that keeps
+      // the near edges of a face seen at a grazing angle and drops its far edge, whose strip
+      // of darkly shaded pixels the colour model separates poorly from the background.
+      double nearest = 1e30, farthest = 0.0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const double z = depth.at<float>(y + dy, x + dx);
+          if (z <= 0.0) continue;
+          nearest = std::min(nearest, z);
+          farthest = std::max(farthest, z);
+        }
+      }
+      const double pixel_size = point_in_cam.z() / intrinsics.fx;
+      const double reference = edge.smooth ? farthest : nearest;
+      if (farthest <= 0.0 || point_in_cam.z() > reference + 3.0 * pixel_size + 1e-4) continue;
+      const Eigen::Vector2d outward(-gradient_x.at<float>(y, x), -gradient_y.at<float>(y, x));
+      if (outward.norm() < 1e-3) continue;
+      // Only edges that run along the silhouette: their normal agrees with the mask's.
+      const double agreement = perpendicular.dot(outward.normalized());
+      if (std::abs(agreement) < 0.7) continue;
+      Eigen::Vector3d front_normal = Eigen::Vector3d::Zero(), back_normal = Eigen::Vector3d::Zero();
+      if (!edge.smooth && edge.triangles[1] >= 0) {
+        const int front = facing[edge.triangles[0]] ? 0 : 1;
+        front_normal = triangle_normals[edge.triangles[front]];
+        back_normal = triangle_normals[edge.triangles[1 - front]];
+      }
+      contour.push_back({a + f * (b - a), agreement > 0 ? perpendicular : Eigen::Vector2d(-perpendicular),
+                         front_normal, back_normal});
+    }
+  }
+  return contour;
+}
+
+/// Indices of the surface samples that face the camera of `cam_from_obj` and are not hidden in
+/// its rendered `depth`.
+std::vector<int> VisibleSurfaceSamples(const SurfaceSamples& samples, const Rigid3d& cam_from_obj,
+                                       const Intrinsics& intrinsics, const cv::Mat& depth,
+                                       const ViewpointModelOptions& options) {
+  const int size = intrinsics.width;
+  std::vector<int> visible;
+  for (size_t i = 0; i < samples.points.size(); ++i) {
+    const Eigen::Vector3d point_in_cam = cam_from_obj * samples.points[i];
+    const Eigen::Vector3d normal_in_cam = cam_from_obj.rotation * samples.normals[i];
+    const double cos_view = -normal_in_cam.dot(point_in_cam.normalized());
+    if (cos_view < options.min_surface_cos) continue;
+    const Eigen::Vector2d pixel = intrinsics.Project(point_in_cam);
+    const int x = static_cast<int>(std::floor(pixel.x() + 0.5));
+    const int y = static_cast<int>(std::floor(pixel.y() + 0.5));
+    if (x < 0 || y < 0 || x >= size || y >= size) continue;
+    const float rendered = depth.at<float>(y, x);
+    const double pixel_size = point_in_cam.z() / intrinsics.fx;
+    const double tolerance = 1e-4 + 2.0 * pixel_size / cos_view;
+    if (rendered <= 0.0f || point_in_cam.z() > rendered + tolerance) continue;
+    visible.push_back(static_cast<int>(i));
+  }
+  return visible;
+}
+
 }  // namespace
 
 void ViewpointModelOptions::Check(const std::string& source) const {
@@ -305,91 +424,11 @@ ViewpointModel ViewpointModel::Build(const Mesh& mesh, const ViewpointModelOptio
     const Rigid3d cam_from_obj = LookAtCamera(model.center_in_obj_, direction, distance);
     const Eigen::Matrix3d obj_from_cam_rotation = cam_from_obj.rotation.transpose();
     const cv::Mat depth = renderer.RenderObjectDepth(mesh_index, cam_from_obj, intrinsics);
-    cv::Mat mask;
-    cv::compare(depth, 0.0, mask, cv::CMP_GT);
 
-    // Contour: points on the mesh's silhouette edges (between a triangle facing the camera and
-    // one facing away) whose projection lies on the boundary of the rendered mask, so they are
-    // exact 3D edge points that project correctly from neighbouring viewpoints too. The outward
-    // normal is perpendicular to the projected edge, on the side where the blurred mask falls.
-    cv::Mat boundary(size, size, CV_8U, cv::Scalar(0));
-    for (int y = 1; y < size - 1; ++y) {
-      for (int x = 1; x < size - 1; ++x) {
-        if (mask.at<uchar>(y, x) &&
-            !(mask.at<uchar>(y - 1, x) && mask.at<uchar>(y + 1, x) && mask.at<uchar>(y, x - 1) &&
-              mask.at<uchar>(y, x + 1))) {
-          boundary.at<uchar>(y, x) = 255;
-        }
-      }
-    }
-    cv::dilate(boundary, boundary, cv::Mat::ones(3, 3, CV_8U));
-    cv::Mat soft;
-    mask.convertTo(soft, CV_32F, 1.0 / 255.0);
-    cv::GaussianBlur(soft, soft, cv::Size(7, 7), 1.5);
-    cv::Mat gradient_x, gradient_y;
-    cv::Sobel(soft, gradient_x, CV_32F, 1, 0, 3);
-    cv::Sobel(soft, gradient_y, CV_32F, 0, 1, 3);
-    const Eigen::Vector3d camera_in_obj = -(obj_from_cam_rotation * cam_from_obj.translation);
-    std::vector<char> facing(mesh.triangles.size());
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-      facing[t] = triangle_normals[t].dot(camera_in_obj - mesh.vertices[mesh.triangles[t][0]]) > 0.0;
-    }
-    struct Candidate {
-      Eigen::Vector3d point_in_obj;
-      Eigen::Vector2d normal;
-      Eigen::Vector3d front_normal, back_normal;  // zero on a smooth limb
-    };
-    std::vector<Candidate> contour;
-    for (const MeshEdge& edge : edges) {
-      if (edge.triangles[1] >= 0 && facing[edge.triangles[0]] == facing[edge.triangles[1]]) continue;
-      const Eigen::Vector3d a = mesh.vertices[edge.vertices[0]], b = mesh.vertices[edge.vertices[1]];
-      const Eigen::Vector3d a_in_cam = cam_from_obj * a, b_in_cam = cam_from_obj * b;
-      const Eigen::Vector2d pa = intrinsics.Project(a_in_cam), pb = intrinsics.Project(b_in_cam);
-      const double length_px = (pb - pa).norm();
-      if (length_px < 1e-6) continue;
-      Eigen::Vector2d perpendicular((pb - pa).y() / length_px, -(pb - pa).x() / length_px);
-      const int samples_on_edge = std::max(1, static_cast<int>(std::ceil(length_px)));
-      for (int i = 0; i < samples_on_edge; ++i) {
-        const double f = (i + 0.5) / samples_on_edge;
-        const Eigen::Vector2d p = pa + f * (pb - pa);
-        const int x = static_cast<int>(std::floor(p.x() + 0.5));
-        const int y = static_cast<int>(std::floor(p.y() + 0.5));
-        if (x < 1 || y < 1 || x >= size - 1 || y >= size - 1 || !boundary.at<uchar>(y, x)) continue;
-        const Eigen::Vector3d point_in_cam = a_in_cam + f * (b_in_cam - a_in_cam);
-        // Visibility against the rendered depth around the point. On a smooth limb (a small
-        // dihedral angle) the visible edge is farther than its inner neighbours, so it is tested
-        // against the farthest of them. A sharp edge must be as near as the nearest: that keeps
-        // the near edges of a face seen at a grazing angle and drops its far edge, whose strip
-        // of darkly shaded pixels the colour model separates poorly from the background.
-        double nearest = 1e30, farthest = 0.0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const double z = depth.at<float>(y + dy, x + dx);
-            if (z <= 0.0) continue;
-            nearest = std::min(nearest, z);
-            farthest = std::max(farthest, z);
-          }
-        }
-        const double pixel_size = point_in_cam.z() / intrinsics.fx;
-        const double reference = edge.smooth ? farthest : nearest;
-        if (farthest <= 0.0 || point_in_cam.z() > reference + 3.0 * pixel_size + 1e-4) continue;
-        const Eigen::Vector2d outward(-gradient_x.at<float>(y, x), -gradient_y.at<float>(y, x));
-        if (outward.norm() < 1e-3) continue;
-        // Only edges that run along the silhouette: their normal agrees with the mask's.
-        const double agreement = perpendicular.dot(outward.normalized());
-        if (std::abs(agreement) < 0.7) continue;
-        Eigen::Vector3d front_normal = Eigen::Vector3d::Zero(), back_normal = Eigen::Vector3d::Zero();
-        if (!edge.smooth && edge.triangles[1] >= 0) {
-          const int front = facing[edge.triangles[0]] ? 0 : 1;
-          front_normal = triangle_normals[edge.triangles[front]];
-          back_normal = triangle_normals[edge.triangles[1 - front]];
-        }
-        contour.push_back({a + f * (b - a), agreement > 0 ? perpendicular : Eigen::Vector2d(-perpendicular),
-                           front_normal, back_normal});
-      }
-    }
+    const std::vector<ContourCandidate> contour =
+        ContourCandidates(mesh, edges, triangle_normals, cam_from_obj, intrinsics, depth);
     for (int index : ChooseIndices(static_cast<int>(contour.size()), options.n_contour_points, rng)) {
-      const Candidate& c = contour[index];
+      const ContourCandidate& c = contour[index];
       view.contour_points.push_back(c.point_in_obj);
       view.contour_normals.push_back(obj_from_cam_rotation *
                                      Eigen::Vector3d(c.normal.x(), c.normal.y(), 0.0));
@@ -397,23 +436,7 @@ ViewpointModel ViewpointModel::Build(const Mesh& mesh, const ViewpointModelOptio
       view.contour_back_normals.push_back(c.back_normal);
     }
 
-    // Surface: samples that face the camera and are not hidden in the rendered depth.
-    std::vector<int> visible;
-    for (size_t i = 0; i < samples.points.size(); ++i) {
-      const Eigen::Vector3d point_in_cam = cam_from_obj * samples.points[i];
-      const Eigen::Vector3d normal_in_cam = cam_from_obj.rotation * samples.normals[i];
-      const double cos_view = -normal_in_cam.dot(point_in_cam.normalized());
-      if (cos_view < options.min_surface_cos) continue;
-      const Eigen::Vector2d pixel = intrinsics.Project(point_in_cam);
-      const int x = static_cast<int>(std::floor(pixel.x() + 0.5));
-      const int y = static_cast<int>(std::floor(pixel.y() + 0.5));
-      if (x < 0 || y < 0 || x >= size || y >= size) continue;
-      const float rendered = depth.at<float>(y, x);
-      const double pixel_size = point_in_cam.z() / intrinsics.fx;
-      const double tolerance = 1e-4 + 2.0 * pixel_size / cos_view;
-      if (rendered <= 0.0f || point_in_cam.z() > rendered + tolerance) continue;
-      visible.push_back(static_cast<int>(i));
-    }
+    const std::vector<int> visible = VisibleSurfaceSamples(samples, cam_from_obj, intrinsics, depth, options);
     for (int index : ChooseIndices(static_cast<int>(visible.size()), options.n_surface_points, rng)) {
       view.surface_points.push_back(samples.points[visible[index]]);
       view.surface_normals.push_back(samples.normals[visible[index]]);
