@@ -99,11 +99,14 @@ RankScore Ranker::Score(const Frame& frame, const MaskRender& render,
   const int either = rendered + observed - both;
   score.silhouette = either > 0 ? double(both) / either : 0.0;
   score.color = (inside > 0 ? color_inside / inside : 0.0) - (outside > 0 ? color_outside / outside : 0.0);
-  const double logit = options_.bias + options_.weight_inliers * score.depth_inliers +
-                       options_.weight_free_space * score.free_space +
-                       options_.weight_silhouette * score.silhouette + options_.weight_color * score.color;
-  score.score = 1.0 / (1.0 + std::exp(-logit));
+  score.score = RankerScore(options_, {score.depth_inliers, score.free_space, score.silhouette, score.color});
   return score;
+}
+
+double RankerScore(const RankerOptions& options, const std::array<double, 4>& f) {
+  const double logit = options.bias + options.weight_inliers * f[0] + options.weight_free_space * f[1] +
+                       options.weight_silhouette * f[2] + options.weight_color * f[3];
+  return 1.0 / (1.0 + std::exp(-logit));
 }
 
 }  // namespace rrbench

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
@@ -50,5 +51,10 @@ class Ranker {
   double diameter_;
   RankerOptions options_;
 };
+
+/// The ranker's score of `features` (depth_inliers, free_space, silhouette, color, as RankScore
+/// holds them) under `options`: the sigmoid of bias + weights . cues. Ranker::Score and the fitter
+/// both use it.
+double RankerScore(const RankerOptions& options, const std::array<double, 4>& features);
 
 }  // namespace rrbench

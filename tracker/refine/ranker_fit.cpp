@@ -55,10 +55,4 @@ RankerOptions FitRanker(const std::vector<std::array<double, 4>>& features, cons
   return fitted;
 }
 
-double RankerScore(const RankerOptions& options, const std::array<double, 4>& f) {
-  const double logit = options.bias + options.weight_inliers * f[0] + options.weight_free_space * f[1] +
-                       options.weight_silhouette * f[2] + options.weight_color * f[3];
-  return 1.0 / (1.0 + std::exp(-logit));
-}
-
 }  // namespace rrbench

@@ -23,7 +23,5 @@ struct RankerFitOptions {
 RankerOptions FitRanker(const std::vector<std::array<double, 4>>& features, const std::vector<bool>& correct,
                         const RankerOptions& base, const RankerFitOptions& options = {});
 
-/// The Ranker's score of `features` under `options` (sigmoid of bias + weights . cues).
-double RankerScore(const RankerOptions& options, const std::array<double, 4>& features);
 
 }  // namespace rrbench
