@@ -34,7 +34,7 @@ nlohmann::ordered_json Weights(const RankerOptions& options) {
 
 void AddFitCommand(CLI::App& app, Action& run) {
   struct Options {
-    std::string bench, results, out, base;
+    std::string bench, results, out, base, evaluate;
     double threshold = 0.1;
     int max_model_points = 2000;
     RankerFitOptions fit;
@@ -48,9 +48,14 @@ void AddFitCommand(CLI::App& app, Action& run) {
       ->required();
   command->add_option("--results", options->results, "results with signals.recovery (rrbench track's output)")
       ->required();
-  command->add_option("--out", options->out, "ranker options JSON to write (a \"ranker\" block of a tracker config)")
-      ->required();
-  command->add_option("--base", options->base, "ranker options JSON whose other fields are kept (default: defaults)");
+  CLI::Option* out = command->add_option("--out", options->out,
+                                          "ranker options JSON to write (a \"ranker\" block of a tracker config)");
+  CLI::Option* evaluate = command->add_option(
+      "--evaluate", options->evaluate,
+      "fit nothing: score this ranker options JSON (from a fit on another benchmark) against --base");
+  out->excludes(evaluate);
+  command->add_option("--base", options->base, "ranker options JSON to compare with and whose other fields a fit keeps "
+                                               "(default: the tracker's defaults)");
   command->add_option("--threshold", options->threshold, "a hypothesis is correct: ADD-S < this * diameter")
       ->capture_default_str();
   command->add_option("--max-model-points", options->max_model_points, "model points for ADD-S")->capture_default_str();
@@ -63,9 +68,16 @@ void AddFitCommand(CLI::App& app, Action& run) {
       "weights as ranker options to OUT and prints the ROC AUC of the fitted and of the base weights:\n"
       "on all samples, and two-fold across scenes (fit on odd scene ids, score even ones, and back).\n"
       "Example:\n"
-      "  rrbench fit ranker --bench out/dev --results out/track_dev/rrtrack --out ranker_fitted.json");
+      "With --evaluate FILE nothing is fitted or written: FILE's weights and the base weights are\n"
+      "scored on these results (a ranker fitted on the dev preset, judged on the full preset).\n"
+      "Examples:\n"
+      "  rrbench fit ranker --bench out/dev --results out/track_dev/rrtrack --out ranker_fitted.json\n"
+      "  rrbench fit ranker --bench out/full --results out/track_full/rrtrack --evaluate ranker_fitted.json");
   command->callback([&run, options] {
     run = [options] {
+      if (options->out.empty() && options->evaluate.empty()) {
+        throw InputError("rrbench fit ranker", "--out", "a file to write the fitted ranker to (or --evaluate FILE)");
+      }
       const metrics::GroundTruth truth = metrics::LoadGroundTruth(options->bench);
       const metrics::MethodResults loaded = metrics::LoadResults(options->results);
       const metrics::MatchedResults matched = metrics::MatchResults(loaded.results, truth, options->results);
@@ -77,6 +89,34 @@ void AddFitCommand(CLI::App& app, Action& run) {
           metrics::LabelRankerSamples(truth, models, matched, options->threshold, options->results);
       RankerOptions base;
       if (!options->base.empty()) base = RankerOptions::FromJson(ReadJsonFile(options->base), options->base);
+      if (!options->evaluate.empty()) {
+        const RankerOptions judged = RankerOptions::FromJson(ReadJsonFile(options->evaluate), options->evaluate);
+        std::vector<double> judged_scores, base_scores, logged;
+        std::vector<bool> labels;
+        for (const metrics::RankerSample& sample : samples) {
+          judged_scores.push_back(RankerScore(judged, sample.features));
+          base_scores.push_back(RankerScore(base, sample.features));
+          logged.push_back(sample.logged_score);
+          labels.push_back(sample.correct);
+        }
+        size_t positives = 0;
+        for (bool label : labels) positives += label;
+        const nlohmann::ordered_json report = {
+            {"bench", options->bench},
+            {"results", options->results},
+            {"evaluated", options->evaluate},
+            {"samples", samples.size()},
+            {"correct", positives},
+            {"threshold_fraction", options->threshold},
+            {"evaluated_weights", Weights(judged)},
+            {"base", Weights(base)},
+            {"roc_auc_all",
+             {{"evaluated", metrics::RocAuc(judged_scores, labels)},
+              {"base", metrics::RocAuc(base_scores, labels)},
+              {"logged_score", metrics::RocAuc(logged, labels)}}}};
+        std::cout << report.dump(2) << '\n';
+        return 0;
+      }
 
       Fold all, folds[2];
       for (const metrics::RankerSample& sample : samples) {
