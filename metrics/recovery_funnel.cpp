@@ -6,6 +6,7 @@
 #include <set>
 
 #include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 
 namespace rrbench::metrics {
 
@@ -77,6 +78,19 @@ void AddOutcome(FunnelCounts& counts, const FunnelOutcome& outcome) {
 nlohmann::ordered_json CountsToJson(const FunnelCounts& c) {
   return {{"events", c.events}, {"with_work", c.with_work}, {"region", c.region},
           {"before_refinement", c.before}, {"after_refinement", c.after}, {"accepted_correct", c.accepted}};
+}
+
+FunnelCounts CountsFromJson(const JsonReader& entry) {
+  entry.RejectUnknownKeys({"events", "with_work", "region", "before_refinement", "after_refinement",
+                           "accepted_correct"});
+  FunnelCounts c;
+  c.events = entry["events"].Int();
+  c.with_work = entry["with_work"].Int();
+  c.region = entry["region"].Int();
+  c.before = entry["before_refinement"].Int();
+  c.after = entry["after_refinement"].Int();
+  c.accepted = entry["accepted_correct"].Int();
+  return c;
 }
 
 }  // namespace
@@ -208,6 +222,17 @@ nlohmann::ordered_json FunnelToJson(const RecoveryFunnel& funnel, const std::vec
   }
   document["outcomes"] = outcomes;
   return document;
+}
+
+RecoveryFunnel FunnelCountsFromJson(const nlohmann::json& document, const std::string& file) {
+  const JsonReader root(document, file, "recovery_funnel");
+  RecoveryFunnel funnel;
+  funnel.all = CountsFromJson(root["all"]);
+  root["families"].ExpectObject();
+  for (const auto& item : document.at("families").items()) {
+    funnel.families[item.key()] = CountsFromJson(root["families"][item.key()]);
+  }
+  return funnel;
 }
 
 }  // namespace rrbench::metrics

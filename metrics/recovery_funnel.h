@@ -75,4 +75,8 @@ std::set<int> FunnelObjects(const GroundTruth& truth, const MatchedResults& resu
 
 nlohmann::ordered_json FunnelToJson(const RecoveryFunnel& funnel, const std::vector<std::string>& families);
 
+/// The counts of FunnelToJson's output read back (`all` and `families`; the per-event outcomes
+/// are left empty). Throws InputError naming `file` for a malformed document.
+RecoveryFunnel FunnelCountsFromJson(const nlohmann::json& document, const std::string& file);
+
 }  // namespace rrbench::metrics

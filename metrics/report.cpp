@@ -52,6 +52,10 @@ ReportOutput WriteReport(const ReportOptions& options) {
     if (!loaded.runtime.empty()) {
       output.runtime.emplace_back(loaded.scores.method, RuntimeTable(loaded.scores.method, loaded.runtime));
     }
+    if (loaded.funnel && loaded.funnel->all.with_work > 0) {
+      output.funnel.emplace_back(loaded.scores.method,
+                                 RecoveryFunnelTable(loaded.scores.method, *loaded.funnel, families));
+    }
   }
   output.accuracy = AccuracyTable(output.methods);
   output.summary = SummaryTable(output.methods);
@@ -72,6 +76,7 @@ ReportOutput WriteReport(const ReportOptions& options) {
   write_table(output.recovery, "recovery");
   write_table(output.state_honesty, "state_honesty");
   for (const auto& [method, table] : output.runtime) write_table(table, "runtime_" + FileNameOf(method));
+  for (const auto& [method, table] : output.funnel) write_table(table, "funnel_" + FileNameOf(method));
   if (options.plots) {
     const std::vector<fs::path> plots =
         WritePlots(output.methods, records, events, options.out_dir / "plots", options.all_timelines);

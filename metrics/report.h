@@ -29,11 +29,14 @@ struct ReportOutput {
   std::vector<MethodScores> methods;
   Table accuracy, summary, recovery, state_honesty;
   std::vector<std::pair<std::string, Table>> runtime;  ///< (method, table) for methods with module timings
+  std::vector<std::pair<std::string, Table>> funnel;   ///< (method, table) for methods that logged recovery work
   std::vector<std::filesystem::path> written;
 };
 
 /// Rescores each method, builds Table II (accuracy.*), Table III (summary.*), Table IV
-/// (recovery.*), the state-honesty table (state_honesty.*) and runtime_<FileNameOf(method)>.* in each format, and the plots (plots/), atomically.
+/// (recovery.*), the state-honesty table (state_honesty.*), runtime_<FileNameOf(method)>.* and,
+/// for methods that logged recovery work, funnel_<FileNameOf(method)>.* (the funnel as eval
+/// recorded it) in each format, and the plots (plots/), atomically.
 ReportOutput WriteReport(const ReportOptions& options);
 
 }  // namespace rrbench::metrics

@@ -17,6 +17,7 @@ LoadedEvaluation LoadEvaluation(const fs::path& scores_path, const ScoreOptions*
   loaded.context = ReadScoringContext(dir / root["scoring_context"].String());
   const ScoreOptions recorded = ScoreOptionsFromJson(document["options"], file);
   loaded.runtime = RuntimeFromJson(document["runtime"], file);
+  if (root.Has("recovery_funnel")) loaded.funnel = FunnelCountsFromJson(document["recovery_funnel"], file);
   loaded.scores = ComputeScores(root["method"].String(), loaded.records, loaded.context.families,
                                 loaded.context.objects, loaded.context.events, options ? *options : recorded);
   return loaded;

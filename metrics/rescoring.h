@@ -2,10 +2,12 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "metrics/aggregation.h"
+#include "metrics/recovery_funnel.h"
 #include "metrics/runtime.h"
 
 namespace rrbench::metrics {
@@ -17,6 +19,8 @@ struct LoadedEvaluation {
   std::vector<FrameErrorRecord> records;
   GroundTruth context;
   std::map<std::string, RuntimeGroup> runtime;
+  /// The recovery funnel as eval recorded it (counts only); absent in files without one.
+  std::optional<RecoveryFunnel> funnel;
 };
 LoadedEvaluation LoadEvaluation(const std::filesystem::path& scores_path, const ScoreOptions* options = nullptr);
 

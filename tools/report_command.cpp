@@ -73,8 +73,9 @@ void AddReportCommand(CLI::App& app, Action& run) {
         std::cout << nlohmann::ordered_json{{"methods", methods}, {"files", output.written.size()}}.dump(2) << '\n';
       } else {
         std::cout << metrics::ToMarkdown(output.accuracy) << '\n'
-                  << metrics::ToMarkdown(output.recovery) << '\n'
-                  << output.written.size() << " files written to " << options->out << '\n';
+                  << metrics::ToMarkdown(output.recovery) << '\n';
+        for (const auto& [method, table] : output.funnel) std::cout << metrics::ToMarkdown(table) << '\n';
+        std::cout << output.written.size() << " files written to " << options->out << '\n';
       }
       return 0;
     };

@@ -5,6 +5,7 @@
 #include "dataset/core/atomic_file.h"
 #include "dataset/core/json_io.h"
 #include "metrics/metrics_benchmark.h"
+#include "metrics/recovery_funnel.h"
 #include "metrics/scores_json.h"
 #include "support/run_command.h"
 
@@ -56,6 +57,33 @@ TEST_CASE("rrbench report rebuilds tables and plots from scores.json", "[command
   CHECK(json["methods"][0]["add_ar"].get<double>() == Approx(55.0));
   CHECK(json["methods"][0]["add_auc"].get<double>() > 27.5);
   CHECK_FALSE(fs::exists(dir.path() / "vocap" / "plots"));
+}
+
+TEST_CASE("rrbench report writes the recovery funnel of each method that logged recovery work", "[commands]") {
+  testing::TemporaryDirectory dir;
+  const fs::path a = WriteEvaluation(dir.path() / "a", "A", "aggregation_case.csv");
+  const fs::path b = WriteEvaluation(dir.path() / "b", "B", "timeline_case.csv");
+  const GroundTruth context = ReadScoringContext(dir.path() / "a" / "scoring_context.json");
+  RecoveryFunnel funnel;
+  funnel.all = {7, 6, 4, 3, 2, 1};
+  funnel.families[context.families.front()] = funnel.all;
+  nlohmann::json scores = ReadJsonFile(a);
+  scores["recovery_funnel"] = FunnelToJson(funnel, context.families);
+  WriteJsonFile(scores, a);
+  const fs::path out = dir.path() / "report";
+  const auto output = RunRrbench("report '" + a.string() + "' '" + b.string() + "' --no-plots --out '" +
+                                 out.string() + "'");
+  INFO(output.err);
+  REQUIRE(output.exit_code == 0);
+  CHECK(output.out.find("| all | 7 | 6 | 4 | 3 | 2 | 1 |") != std::string::npos);
+  REQUIRE(fs::exists(out / "funnel_A.md"));
+  CHECK_FALSE(fs::exists(out / "funnel_B.md"));  // B logged no recovery work
+  // A malformed funnel is one line naming the file and the field.
+  scores["recovery_funnel"]["all"].erase("region");
+  WriteJsonFile(scores, a);
+  const auto bad = RunRrbench("report '" + a.string() + "' --no-plots --out '" + (dir.path() / "bad").string() + "'");
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.err.find("region") != std::string::npos);
 }
 
 TEST_CASE("rrbench report rejects a missing scores.json and an unknown format", "[commands]") {
