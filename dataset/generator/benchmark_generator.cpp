@@ -100,7 +100,8 @@ SceneEpisodes AnnotateScene(const fs::path& scene_dir, const EventAnnotationOpti
 namespace {
 
 /// Every video of the preset planned (cheap, deterministic): scene ids count up from 1 through
-/// the families in order, each video's seed derived from the benchmark seed and its scene id.
+/// the families in order, each video's seed derived from the benchmark seed and its scene id (and
+/// its variant, when it has one).
 std::vector<PlannedVideo> PlanVideos(const Preset& preset, const fs::path& out, uint64_t seed, AssetLibrary& assets) {
   std::vector<PlannedVideo> videos;
   int scene_id = 1;
@@ -111,7 +112,9 @@ std::vector<PlannedVideo> PlanVideos(const Preset& preset, const fs::path& out, 
       video.family = static_cast<int>(family);
       video.scene_id = scene_id;
       video.scene_dir = out / entry.script.family / SceneFolderName(scene_id);
-      video.build = BuildVideo(entry.script, spec, DeriveSeed(seed, static_cast<uint64_t>(scene_id)), assets);
+      uint64_t video_seed = DeriveSeed(seed, static_cast<uint64_t>(scene_id));
+      if (spec.variant > 0) video_seed = DeriveSeed(video_seed, static_cast<uint64_t>(spec.variant));
+      video.build = BuildVideo(entry.script, spec, video_seed, assets);
       videos.push_back(std::move(video));
       ++scene_id;
     }

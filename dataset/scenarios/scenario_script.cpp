@@ -240,12 +240,14 @@ Preset ReadPreset(const std::filesystem::path& path) {
       if (videos.Size() == 0) videos.Fail("expected at least one video");
       for (size_t v = 0; v < videos.Size(); ++v) {
         const JsonReader spec = videos[v];
-        spec.RejectUnknownKeys({"objects", "layout", "frames"});
+        spec.RejectUnknownKeys({"objects", "layout", "frames", "variant"});
         VideoSpec video;
         if (spec.Has("objects")) video.objects = ReadStrings(spec["objects"]);
         if (spec.Has("layout")) video.layout = spec["layout"].String();
         if (spec.Has("frames")) video.frames = spec["frames"].Int();
         if (spec.Has("frames") && video.frames < 2) spec["frames"].Fail("expected at least 2 frames");
+        if (spec.Has("variant")) video.variant = spec["variant"].Int();
+        if (video.variant < 0) spec["variant"].Fail("expected a non-negative integer");
         family.videos.push_back(video);
       }
     }

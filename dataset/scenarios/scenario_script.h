@@ -99,6 +99,10 @@ struct VideoSpec {
   std::vector<std::string> objects;  ///< franka objects, dingo colours or the drone
   std::string layout;                ///< drone course layout
   int frames = 0;                    ///< 0 = the script's
+  /// 0: the video draws from the seed derived from the benchmark seed and its scene id; k > 0:
+  /// from the k-th alternative of that seed (another draw of the same video, still changing
+  /// with the benchmark seed), to pick a draw whose events a short preset needs.
+  int variant = 0;
 };
 
 /// One family of a preset: its script and its videos.

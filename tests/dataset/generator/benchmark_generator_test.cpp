@@ -95,6 +95,14 @@ TEST_CASE("Benchmark generation gives the same bytes for the same seed, whatever
     GenerateBenchmark(preset, temporary / "c", other);
     CHECK(FolderBytes(temporary / "c").at("franka/000002/rgb/000000.png") != a.at("franka/000002/rgb/000000.png"));
   }
+  SECTION("a video's variant draws that video anew and leaves the others") {
+    Preset varied = preset;
+    varied.families[1].videos.at(0).variant = 1;
+    GenerateBenchmark(varied, temporary / "d", one_job);
+    const auto d = FolderBytes(temporary / "d");
+    CHECK(d.at("franka/000002/rgb/000000.png") != a.at("franka/000002/rgb/000000.png"));
+    CHECK(d.at("dingo/000001/rgb/000000.png") == a.at("dingo/000001/rgb/000000.png"));
+  }
 }
 
 TEST_CASE("The mini preset is byte-identical across two runs", "[benchmark_generator][mini]") {

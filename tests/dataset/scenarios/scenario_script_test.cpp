@@ -84,6 +84,12 @@ TEST_CASE("A preset naming a missing script or an unknown video key is refused",
   std::ofstream(temporary / "preset.json", std::ios::trunc)
       << R"({"preset": "p", "seed": 1, "families": [{"script": "ok.json", "videos": [{"colour": "red"}]}]})";
   CHECK_THROWS_WITH(ReadPreset(temporary / "preset.json"), Catch::Contains("families[0].videos[0].colour"));
+  std::ofstream(temporary / "preset.json", std::ios::trunc)
+      << R"({"preset": "p", "seed": 1, "families": [{"script": "ok.json", "videos": [{"variant": 3}]}]})";
+  CHECK(ReadPreset(temporary / "preset.json").families.at(0).videos.at(0).variant == 3);
+  std::ofstream(temporary / "preset.json", std::ios::trunc)
+      << R"({"preset": "p", "seed": 1, "families": [{"script": "ok.json", "videos": [{"variant": -1}]}]})";
+  CHECK_THROWS_WITH(ReadPreset(temporary / "preset.json"), Catch::Contains("families[0].videos[0].variant"));
 }
 
 }  // namespace
