@@ -361,8 +361,12 @@ std::vector<int> AddToScene(const SceneDescription& description, EmbreeScene& sc
 /// Motion blur and rolling shutter: the exposure around frame time `t` averaged over sub-frame
 /// time samples, each band of rows at its own readout time, instances moved for each by
 /// `place(time)` (which returns the lights of that time). Adds the rays cast to `ray_count`.
+/// `rgb_at_t` is the full frame already rendered at time t: a sample at exactly t over all rows
+/// (the middle one of an odd sample count, without rolling shutter) reuses it, the same floats
+/// as rendering it again.
 cv::Mat ExposeRgb(const Renderer& renderer, const SceneDescription& description,
-                  const std::function<Lighting(double)>& place, double t, int64_t* ray_count) {
+                  const std::function<Lighting(double)>& place, double t, const cv::Mat& rgb_at_t,
+                  int64_t* ray_count) {
   const Intrinsics& intrinsics = description.intrinsics;
   const RgbParameters& rgb_parameters = description.sensor.rgb;
   const int blur_samples = rgb_parameters.exposure_s > 0.0 ? rgb_parameters.motion_blur_samples : 1;
@@ -381,6 +385,10 @@ cv::Mat ExposeRgb(const Renderer& renderer, const SceneDescription& description,
       const double centre_row = 0.5 * (pass.row_begin + pass.row_end - 1);
       const double readout =
           rgb_parameters.rolling_shutter_row_s * (centre_row - 0.5 * (intrinsics.height - 1));
+      if (bands == 1 && offset == 0.0 && readout == 0.0) {
+        rgb += rgb_at_t;
+        continue;
+      }
       const RenderOutput partial = renderer.Render(intrinsics, place(t + offset + readout), pass);
       *ray_count += partial.ray_count;
       const cv::Range rows(pass.row_begin, pass.row_end);
@@ -471,7 +479,7 @@ GeneratorReport GenerateScene(const SceneDescription& description, const fs::pat
     RenderOutput render = renderer.Render(intrinsics, lighting, render_options);
     report.ray_count += render.ray_count;
     const cv::Mat rgb = blur_samples > 1 || bands > 1
-                            ? ExposeRgb(renderer, description, place, t, &report.ray_count)
+                            ? ExposeRgb(renderer, description, place, t, render.rgb, &report.ray_count)
                             : render.rgb;
     FrameJob job;
     job.image_id = image_id;
