@@ -29,7 +29,16 @@ struct DepthCorrespondence {
   Eigen::Vector3d point_in_obj;
   Eigen::Vector3d normal_in_obj;
   Eigen::Vector3d observed_in_cam;
+  double sensor_sigma = 0.0;  ///< the sensor's depth noise at the point's range, metres
 };
+
+/// The sensor's depth standard deviation at range z (options.depth_noise_quadratic * z^2).
+double SensorDepthSigma(const PoseRefinerOptions& options, double z) { return options.depth_noise_quadratic * z * z; }
+
+/// How much nearer than the model an observation must be to count as an occluder at range z.
+double OcclusionMargin(const PoseRefinerOptions& options, double z) {
+  return std::max(options.occlusion_threshold, 3.0 * SensorDepthSigma(options, z));
+}
 
 int RoundToPixel(double coordinate) { return static_cast<int>(std::floor(coordinate + 0.5)); }
 
@@ -77,7 +86,7 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
     normal.normalize();
     const float observed =
         ObservedDepth(frame.depth, RoundToPixel(center.x()), RoundToPixel(center.y()));
-    if (observed > 0.0f && observed < point_in_cam.z() - options.occlusion_threshold) continue;
+    if (observed > 0.0f && observed < point_in_cam.z() - OcclusionMargin(options, point_in_cam.z())) continue;
     bool inside = true;
     for (int s = 0; s < segments && inside; ++s) {
       double log_f = 0.0, log_b = 0.0;
@@ -136,7 +145,6 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
   const Intrinsics& k = frame.intrinsics;
   const cv::Mat& depth = frame.depth;
   int points_in_view = 0;
-  const double window = options.depth_windows[level];
   for (size_t i = 0; i < view.surface_points.size(); ++i) {
     const Eigen::Vector3d point_in_cam = pose * view.surface_points[i];
     if (point_in_cam.z() <= 0.0) continue;
@@ -147,9 +155,11 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
     if (cx < 0 || cy < 0 || cx >= k.width || cy >= k.height) continue;
     ++points_in_view;
     const float center_depth = ObservedDepth(depth, cx, cy);
-    if (center_depth > 0.0f && center_depth < point_in_cam.z() - options.occlusion_threshold) {
+    if (center_depth > 0.0f && center_depth < point_in_cam.z() - OcclusionMargin(options, point_in_cam.z())) {
       continue;
     }
+    const double sensor_sigma = SensorDepthSigma(options, point_in_cam.z());
+    const double window = std::max(options.depth_windows[level], 2.0 * sensor_sigma);
     const double radius_px = window * k.fx / point_in_cam.z();
     const int steps = std::clamp(static_cast<int>(window / options.depth_stride), 0, 7);
     const double stride_px = steps > 0 ? std::max(1.0, radius_px / steps) : 1.0;
@@ -174,7 +184,7 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
       }
     }
     if (!found) continue;
-    points->push_back({view.surface_points[i], view.surface_normals[i], best});
+    points->push_back({view.surface_points[i], view.surface_normals[i], best, sensor_sigma});
   }
   return points_in_view;
 }
@@ -196,8 +206,7 @@ SolveOutcome SolveGaussNewton(const Intrinsics& k, const std::vector<LineCorresp
                               const PoseRefinerOptions& options, double diameter, Rigid3d* pose_inout) {
   Rigid3d& pose = *pose_inout;
   SolveOutcome outcome;
-  const double depth_sigma = options.depth_sigmas[level];
-  const double tukey = options.tukey_factor * depth_sigma;
+  const double level_sigma = options.depth_sigmas[level];
   for (int update = 0; update < options.update_iterations; ++update) {
     Matrix6d hessian = Matrix6d::Zero();
     Matrix6d region_hessian = Matrix6d::Zero();
@@ -222,6 +231,8 @@ SolveOutcome SolveGaussNewton(const Intrinsics& k, const std::vector<LineCorresp
       Vector6d jacobian;
       const double residual = DepthResidual(obj_from_cam, point.point_in_obj, point.normal_in_obj,
                                             point.observed_in_cam, &jacobian);
+      const double depth_sigma = point.sensor_sigma > 0.0 ? std::hypot(level_sigma, point.sensor_sigma) : level_sigma;
+      const double tukey = options.tukey_factor * depth_sigma;
       if (std::abs(residual) >= tukey) continue;
       const double u = residual / tukey;
       const double robust = (1.0 - u * u) * (1.0 - u * u);
@@ -291,6 +302,7 @@ void PoseRefinerOptions::Check(const std::string& source) const {
   if (!(depth_stride > 0.0)) throw InputError(source, "depth_stride", "expected > 0 metres");
   if (!(tukey_factor > 0.0)) throw InputError(source, "tukey_factor", "expected > 0");
   if (!(occlusion_threshold > 0.0)) throw InputError(source, "occlusion_threshold", "expected > 0");
+  if (!(depth_noise_quadratic >= 0.0)) throw InputError(source, "depth_noise_quadratic", "expected >= 0 per metre");
   if (update_iterations < 1) throw InputError(source, "update_iterations", "expected >= 1");
   if (max_final_iterations < 0) throw InputError(source, "max_final_iterations", "expected >= 0");
   if (!(tikhonov_rotation >= 0.0) || !(tikhonov_translation >= 0.0)) {
@@ -319,6 +331,7 @@ nlohmann::json PoseRefinerOptions::ToJson() const {
           {"depth_sigmas", depth_sigmas},
           {"tukey_factor", tukey_factor},
           {"occlusion_threshold", occlusion_threshold},
+          {"depth_noise_quadratic", depth_noise_quadratic},
           {"update_iterations", update_iterations},
           {"max_final_iterations", max_final_iterations},
           {"tikhonov_rotation", tikhonov_rotation},
@@ -350,6 +363,7 @@ PoseRefinerOptions PoseRefinerOptions::FromJson(const nlohmann::json& json,
   reader.Read("depth_sigmas", options.depth_sigmas);
   reader.Read("tukey_factor", options.tukey_factor);
   reader.Read("occlusion_threshold", options.occlusion_threshold);
+  reader.Read("depth_noise_quadratic", options.depth_noise_quadratic);
   reader.Read("update_iterations", options.update_iterations);
   reader.Read("max_final_iterations", options.max_final_iterations);
   reader.Read("tikhonov_rotation", options.tikhonov_rotation);
@@ -404,7 +418,7 @@ void PoseRefiner::UpdateAppearance(const Frame& frame, const Rigid3d& cam_from_o
     if (normal.norm() < 1e-9) continue;
     normal.normalize();
     const float observed = ObservedDepth(frame.depth, RoundToPixel(center.x()), RoundToPixel(center.y()));
-    if (observed > 0.0f && observed < point_in_cam.z() - options_.occlusion_threshold) continue;
+    if (observed > 0.0f && observed < point_in_cam.z() - OcclusionMargin(options_, point_in_cam.z())) continue;
     for (int step = gap; step < gap + length; ++step) {
       for (int side : {-1, 1}) {
         const Eigen::Vector2d p = center + side * step * normal;

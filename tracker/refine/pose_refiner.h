@@ -39,6 +39,11 @@ struct PoseRefinerOptions {
   double tukey_factor = 4.0;
   /// An observation nearer than the model point by this much is an occluder (ICG 3 cm).
   double occlusion_threshold = 0.03;
+  /// The sensor's depth noise at range: a standard deviation of this * z^2 (metres, z in
+  /// metres; stereo: disparity sigma / (fx * baseline)). Each depth residual's sigma is
+  /// hypot(the level's, this * z^2), and the occlusion margin and the closest-point window are
+  /// at least 3 and 2 of them. 0: the fixed per-level values only.
+  double depth_noise_quadratic = 0.0;
 
   // Optimiser.
   int update_iterations = 2;  ///< Newton steps per correspondence iteration

@@ -151,6 +151,9 @@ TEST_CASE("PoseRefinerOptions rejects unknown keys and inconsistent levels", "[p
   const PoseRefinerOptions options = PoseRefinerOptions::FromJson({{"tukey_factor", 3.0}}, "config.json");
   CHECK(options.tukey_factor == 3.0);
   CHECK(PoseRefinerOptions::FromJson(options.ToJson(), "round trip").ToJson() == options.ToJson());
+  CHECK(PoseRefinerOptions::FromJson({{"depth_noise_quadratic", 0.002}}, "config.json").depth_noise_quadratic == 0.002);
+  CHECK_THROWS_WITH(PoseRefinerOptions::FromJson({{"depth_noise_quadratic", -1.0}}, "config.json"),
+                    Catch::Contains("depth_noise_quadratic"));
 }
 
 }  // namespace
