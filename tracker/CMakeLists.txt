@@ -1,7 +1,8 @@
-# The Tracker interface, its implementations and their parts, in five rooms. Every tracker room
+# The Tracker interface, its implementations and their parts, in six rooms. Every tracker room
 # uses dataset/core and dataset/render only: no tracker sees BOP files, scenarios or the generator.
 add_subdirectory(core)
 add_subdirectory(refine)
+add_subdirectory(detect)
 add_subdirectory(rrtrack)
 add_subdirectory(baselines)
 add_subdirectory(factory)

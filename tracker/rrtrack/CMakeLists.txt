@@ -1,3 +1,4 @@
-# RRTrack and its own parts. Uses tracker/core, tracker/refine, dataset/core, dataset/render.
+# RRTrack and its own parts. Uses tracker/core, tracker/refine, tracker/detect, dataset/core,
+# dataset/render.
 rrbench_add_room(tracker/rrtrack
-  ROOMS tracker/core tracker/refine dataset/core dataset/render)
+  ROOMS tracker/core tracker/refine tracker/detect dataset/core dataset/render)

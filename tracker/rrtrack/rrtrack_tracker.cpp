@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -78,6 +79,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   ranker.Check(source + ": ranker");
   segmenter.Check(source + ": segmenter");
   template_bank.Check(source + ": template_bank");
+  detector.Check(source + ": detector");
   if (ungated_write_interval < 1) throw InputError(source, "ungated_write_interval", "expected >= 1");
   if (!(statistics_rate > 0.0 && statistics_rate <= 1.0)) {
     throw InputError(source, "statistics_rate", "expected a number in (0, 1]");
@@ -120,6 +122,18 @@ void RRTrackOptions::Check(const std::string& source) const {
     throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
   }
   if (log_recovery_hypotheses < 0) throw InputError(source, "log_recovery_hypotheses", "expected >= 0");
+  if (detect_hypotheses < 1) throw InputError(source, "detect_hypotheses", "expected >= 1");
+  if (!(detect_region_sizes > 0.0)) throw InputError(source, "detect_region_sizes", "expected > 0");
+  if (!(detect_budget_px >= 1000.0)) throw InputError(source, "detect_budget_px", "expected >= 1000");
+  if (!(strong_margin >= 0.0)) throw InputError(source, "strong_margin", "expected >= 0");
+  if (!(strong_depth_inliers >= 0.0 && strong_depth_inliers <= 1.0)) {
+    throw InputError(source, "strong_depth_inliers", "expected a number in [0, 1]");
+  }
+  if (confirm_frames < 1) throw InputError(source, "confirm_frames", "expected >= 1");
+  if (!(confirm_translation_diameters > 0.0)) {
+    throw InputError(source, "confirm_translation_diameters", "expected > 0");
+  }
+  if (!(confirm_rotation_deg > 0.0)) throw InputError(source, "confirm_rotation_deg", "expected > 0");
   if (bank_write_interval < 1) throw InputError(source, "bank_write_interval", "expected >= 1");
   if (similarity_probe_interval < 1) throw InputError(source, "similarity_probe_interval", "expected >= 1");
 }
@@ -131,6 +145,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"ranker", ranker.ToJson()},
           {"segmenter", segmenter.ToJson()},
           {"template_bank", template_bank.ToJson()},
+          {"detector", detector.ToJson()},
           {"use_recovery", use_recovery},
           {"use_memory_gates", use_memory_gates},
           {"ungated_write_interval", ungated_write_interval},
@@ -166,6 +181,17 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"refinement_tolerance", refinement_tolerance},
           {"accept_min_depth_inliers", accept_min_depth_inliers},
           {"log_recovery_hypotheses", log_recovery_hypotheses},
+          {"use_detector", use_detector},
+          {"detect_hypotheses", detect_hypotheses},
+          {"detect_region_sizes", detect_region_sizes},
+          {"detect_retrieval", detect_retrieval},
+          {"detect_budget_px", detect_budget_px},
+          {"full_frame_search", full_frame_search},
+          {"strong_margin", strong_margin},
+          {"strong_depth_inliers", strong_depth_inliers},
+          {"confirm_frames", confirm_frames},
+          {"confirm_translation_diameters", confirm_translation_diameters},
+          {"confirm_rotation_deg", confirm_rotation_deg},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
 }
@@ -191,6 +217,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   if (reader.Has("template_bank")) {
     options.template_bank = TemplateBankOptions::FromJson(part("template_bank"), where("template_bank"));
   }
+  if (reader.Has("detector")) options.detector = LineModDetectorOptions::FromJson(part("detector"), where("detector"));
   auto rule = [&](const char* key, ThresholdRule& value) {
     if (reader.Has(key)) value = ThresholdRule::FromJson(part(key), where(key), value);
   };
@@ -229,6 +256,17 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("refinement_tolerance", options.refinement_tolerance);
   reader.Read("accept_min_depth_inliers", options.accept_min_depth_inliers);
   reader.Read("log_recovery_hypotheses", options.log_recovery_hypotheses);
+  reader.Read("use_detector", options.use_detector);
+  reader.Read("detect_hypotheses", options.detect_hypotheses);
+  reader.Read("detect_region_sizes", options.detect_region_sizes);
+  reader.Read("detect_retrieval", options.detect_retrieval);
+  reader.Read("detect_budget_px", options.detect_budget_px);
+  reader.Read("full_frame_search", options.full_frame_search);
+  reader.Read("strong_margin", options.strong_margin);
+  reader.Read("strong_depth_inliers", options.strong_depth_inliers);
+  reader.Read("confirm_frames", options.confirm_frames);
+  reader.Read("confirm_translation_diameters", options.confirm_translation_diameters);
+  reader.Read("confirm_rotation_deg", options.confirm_rotation_deg);
   reader.Read("bank_write_interval", options.bank_write_interval);
   reader.Read("similarity_probe_interval", options.similarity_probe_interval);
   options.Check(source);
@@ -267,6 +305,10 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
     const Eigen::Matrix3d compensation =
         ViewpointCompensation(init.frame.intrinsics, MaskBoxCentre(init.visible_mask));
     if (descriptor.size() > 0) online_bank_.AddAnchor(descriptor, compensation.transpose() * init.cam_from_obj.rotation);
+  }
+  if (options_.use_recovery && options_.use_detector) {
+    detector_ = std::make_unique<LineModDetector>(options_.detector);
+    AddDetectorView(init.frame, init.visible_mask, init.cam_from_obj, nullptr);
   }
   history_.push_back(init.cam_from_obj);
   reference_area_px_ = std::max(1, cv::countNonZero(init.visible_mask));
@@ -381,6 +423,7 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
       last_anchor_frame_ = frame_index_;
     }
   }
+  if (anchor && detector_) AddDetectorView(frame, observed.mask, pose, &result);
   Charge(result.module_ms, "bank", start);
   result.signals["anchor_written"] = anchor;
 }
@@ -459,6 +502,9 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
     if (options_.use_recovery) {
       lost_ = true;
       result.state = TrackState::kLost;
+      recovering_frames_ = 0;
+      pending_.reset();
+      pending_frames_ = 0;
     }
   } else {
     // A stable frame (no snap, no loss, P at least tau_track) feeds the statistics and,
@@ -470,6 +516,11 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
       if (!best.render.empty()) {
         reference_area_px_ = best.render.area / (best.render.scale * best.render.scale);
         reference_depth_ = pose.translation.z();
+      }
+      if (observed.area > 0) {
+        const cv::Rect box = cv::boundingRect(observed.mask);
+        sightings_.push_back({frame_index_, MaskBoxCentre(observed.mask), std::sqrt(static_cast<double>(box.area()))});
+        while (sightings_.size() > 2) sightings_.pop_front();
       }
     }
     WriteMemories(frame, observed, best, result);
@@ -739,16 +790,205 @@ nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int a
   return {{"regions", regions}, {"hypotheses", hypotheses}, {"hypotheses_tried", total}};
 }
 
+void RRTrackTracker::AddDetectorView(const Frame& frame, const cv::Mat& mask, const Rigid3d& cam_from_obj,
+                                     TrackResult* result) {
+  const double origin_depth = cam_from_obj.translation.z();
+  if (origin_depth <= 0.0 || cv::countNonZero(mask) == 0) return;
+  const TimingClock::time_point start = TimingClock::now();
+  const int id = static_cast<int>(detector_views_.size());
+  const ViewOutcome outcome = detector_->AddView(frame.rgb, mask, id);
+  if (outcome.added) {
+    DetectorView view;
+    const Eigen::Vector2d origin_px = frame.intrinsics.Project(cam_from_obj.translation);
+    view.centred_rotation = ViewpointCompensation(frame.intrinsics, origin_px).transpose() * cam_from_obj.rotation;
+    const cv::Rect box = cv::boundingRect(mask);
+    view.origin_offset = (origin_px - MaskBoxCentre(mask)) / std::sqrt(static_cast<double>(box.area()));
+    view.origin_depth = origin_depth;
+    const double surface = frame.depth.empty() ? 0.0 : MedianDepthInMask(frame.depth, mask);
+    if (surface > 0.0) view.depth_offset = origin_depth - surface;
+    detector_views_.push_back(view);
+  }
+  if (result) {
+    Charge(result->module_ms, "detector_view", start);
+    if (!outcome.added) result->signals["detector_view_refused"] = outcome.Reason();
+  }
+}
+
+namespace {
+
+/// The measured depth of the surface in the central half of `box` closest to `guess` (the
+/// median of the measurements within 40% of it); 0 when none is.
+double SurfaceDepthNear(const cv::Mat& depth, const cv::Rect2d& box, double guess) {
+  if (depth.empty() || !(guess > 0.0)) return 0.0;
+  const cv::Rect centre = cv::Rect(cv::Rect2d(box.x + 0.25 * box.width, box.y + 0.25 * box.height,
+                                              0.5 * box.width, 0.5 * box.height)) &
+                          cv::Rect(0, 0, depth.cols, depth.rows);
+  std::vector<float> near;
+  for (int y = centre.y; y < centre.y + centre.height; ++y) {
+    const float* row = depth.ptr<float>(y);
+    for (int x = centre.x; x < centre.x + centre.width; ++x) {
+      if (row[x] > 0.0f && std::abs(row[x] - guess) < 0.4 * guess) near.push_back(row[x]);
+    }
+  }
+  if (near.empty()) return 0.0;
+  std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
+  return near[near.size() / 2];
+}
+
+}  // namespace
+
+void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
+  const Intrinsics& k = frame.intrinsics;
+  const cv::Rect image(0, 0, k.width, k.height);
+  // Where and how large the target should be: the last stable sighting moved on by the image
+  // velocity before the loss.
+  double size = std::sqrt(reference_area_px_);
+  Eigen::Vector2d predicted = k.Project(history_.back().translation);
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  int elapsed = 1;
+  if (!sightings_.empty()) {
+    const Sighting& last = sightings_.back();
+    size = last.size_px;
+    elapsed = std::max(1, frame_index_ - last.frame);
+    if (sightings_.size() >= 2) {
+      const Sighting& before = sightings_[sightings_.size() - 2];
+      const int gap = last.frame - before.frame;
+      if (gap > 0 && gap <= 3) velocity = (last.centre - before.centre) / gap;
+    }
+    predicted = last.centre + velocity * elapsed;
+  }
+  size = std::max(size, 4.0);
+  const double factor = detector_->SearchFactor(size);
+  const double half_budget = 0.5 * options_.detect_budget_px / (factor * factor);  // image pixels
+  const double half = std::min(0.5 * options_.detect_region_sizes * size + 0.5 * velocity.norm() * elapsed +
+                                   options_.min_search_margin_px,
+                               0.5 * std::sqrt(half_budget));
+  const cv::Rect region = cv::Rect(static_cast<int>(std::floor(predicted.x() - half)),
+                                   static_cast<int>(std::floor(predicted.y() - half)),
+                                   static_cast<int>(std::ceil(2.0 * half)), static_cast<int>(std::ceil(2.0 * half))) &
+                          image;
+  TimingClock::time_point start = TimingClock::now();
+  std::vector<Detection> found;
+  if (region.area() > 0) found = detector_->Detect(frame.rgb, region, size);
+  int strips = 0, strip = -1;
+  if (options_.full_frame_search) {
+    // One strip per frame, overlapping its neighbours by two object sizes.
+    const int overlap = static_cast<int>(std::ceil(2.0 * size));
+    strips = std::max(1, static_cast<int>(std::ceil(k.width * static_cast<double>(k.height) / half_budget)));
+    strips = std::min(strips, std::max(1, k.width / std::max(1, overlap)));
+    strip = (recovering_frames_ - 1) % strips;
+    const int width = (k.width + strips - 1) / strips;
+    const cv::Rect strip_box = cv::Rect(strip * width - overlap, 0, width + 2 * overlap, k.height) & image;
+    for (const Detection& detection : detector_->Detect(frame.rgb, strip_box, size)) found.push_back(detection);
+  }
+  std::stable_sort(found.begin(), found.end(), [](const Detection& a, const Detection& b) { return a.score > b.score; });
+  found = SuppressOverlaps(found, options_.detector.nms_iou, options_.detector.max_detections);
+  Charge(result.module_ms, "detect", start);
+  result.signals["detector"] = {{"region", {region.x, region.y, region.width, region.height}},
+                                {"expected_size", size},
+                                {"factor", factor},
+                                {"strip", strip},
+                                {"strips", strips},
+                                {"detections", found.size()}};
+
+  for (size_t i = 0; i < found.size(); ++i) {
+    const Detection& detection = found[i];
+    RecoveryAttempt::Region logged;
+    logged.box = cv::Rect(cv::Rect2d(std::round(detection.box.x), std::round(detection.box.y),
+                                     std::round(detection.box.width), std::round(detection.box.height)));
+    logged.source = "detect";
+    logged.similarity = detection.score;
+    logged.selected = static_cast<int>(i) < options_.detect_hypotheses;
+    attempt.regions.push_back(logged);
+  }
+  const int first_region = static_cast<int>(attempt.regions.size() - found.size());
+  int retrieval_mask = -1, retrieval_region = -1;
+  for (size_t i = 0; i < found.size() && static_cast<int>(i) < options_.detect_hypotheses; ++i) {
+    const Detection& detection = found[i];
+    const DetectorView& view = detector_views_[detection.view];
+    // The view's pose moved to the box: its origin where the view's sat relative to its box,
+    // its depth from the surface measured there (or, without one, from the scale).
+    const Eigen::Vector2d box_centre(detection.box.x + 0.5 * (detection.box.width - 1.0),
+                                     detection.box.y + 0.5 * (detection.box.height - 1.0));
+    const Eigen::Vector2d origin_px = box_centre + view.origin_offset * std::sqrt(detection.box.area());
+    double depth = view.origin_depth / detection.scale;
+    const double offset = std::isnan(view.depth_offset) ? 0.5 * bounding_radius_ : view.depth_offset;
+    const double surface = SurfaceDepthNear(frame.depth, detection.box, depth - offset);
+    if (surface > 0.0) depth = surface + offset;
+    if (!(depth > 0.0)) continue;
+    const Eigen::Matrix3d rotation = ViewpointCompensation(k, origin_px) * view.centred_rotation;
+    const Rigid3d initial(rotation, k.BackProject(origin_px, depth));
+
+    start = TimingClock::now();
+    const MaskRender render = mask_renderer_.Render(initial, k);
+    Charge(result.module_ms, "mask_render", start);
+    if (render.empty()) continue;
+    start = TimingClock::now();
+    attempt.masks.push_back(segmenter_->Propagate(frame, render, ViewDirectionInObj(initial, center_in_obj_),
+                                                  2.0 * options_.min_search_margin_px));
+    Charge(result.module_ms, "segment", start);
+    const Segmentation& mask = attempt.masks.back();
+    const int region_index = first_region + static_cast<int>(i);
+    attempt.regions[region_index].area = mask.area;
+    if (mask.area < options_.lost_min_area_px) continue;
+    Consider(frame, initial, mask, region_index, "detect", detection.score, attempt, result);
+    if (options_.detect_retrieval && retrieval_mask < 0) {
+      retrieval_mask = static_cast<int>(attempt.masks.size()) - 1;
+      retrieval_region = region_index;
+    }
+  }
+  // The dual-bank retrieval on the best detection's mask: rotations the views do not hold.
+  if (retrieval_mask >= 0) {
+    start = TimingClock::now();
+    const Segmentation& mask = attempt.masks[retrieval_mask];
+    Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, k, options_.template_bank);
+    Charge(result.module_ms, "descriptor", start);
+    if (descriptor.size() > 0) {
+      const CandidateRegion candidate{&mask, std::move(descriptor), -2.0, retrieval_region};
+      TryRetrievalHypotheses(frame, candidate, attempt, result);
+    }
+  }
+}
+
 TrackResult RRTrackTracker::Recover(const Frame& frame) {
   TrackResult result;
   const double tau_track = Threshold(precision_, options_.precision_track);
   const double rho_accept = Threshold(support_, options_.support_accept);
   RecoveryAttempt attempt;
+  ++recovering_frames_;
   if (options_.local_hypothesis) TryLocalHypothesis(frame, attempt, result);
-  for (const CandidateRegion& region : RankCandidateRegions(frame, attempt, result)) {
-    TryRetrievalHypotheses(frame, region, attempt, result);
+  // The detector first; the segmenter's blob search and retrieval when it finds nothing (no
+  // view yet, or none like the target's present aspect).
+  const bool detector_used = detector_ && detector_->view_count() > 0;
+  const size_t regions_before = attempt.regions.size();
+  if (detector_used) TryDetections(frame, attempt, result);
+  if (!detector_used || attempt.regions.size() == regions_before) {
+    for (const CandidateRegion& region : RankCandidateRegions(frame, attempt, result)) {
+      TryRetrievalHypotheses(frame, region, attempt, result);
+    }
   }
-  const int accepted = Accept(attempt, tau_track, rho_accept);
+  int accepted = Accept(attempt, tau_track, rho_accept);
+  // A detection becomes the pose at once on strong evidence, otherwise once confirm_frames
+  // consecutive frames accept agreeing poses; until then the frame reports no pose.
+  if (accepted >= 0 && detector_used && std::string(attempt.hypotheses[accepted].source) != "local") {
+    const RecoveryAttempt::Tried& tried = attempt.hypotheses[accepted];
+    const bool strong = tried.evaluated.agreement.precision > tau_track + options_.strong_margin &&
+                        tried.evaluated.agreement.support > rho_accept + options_.strong_margin &&
+                        tried.rank.compared_pixels > 0 && tried.rank.depth_inliers >= options_.strong_depth_inliers;
+    const Rigid3d& pose = tried.evaluated.refined.cam_from_obj;
+    const bool agrees = pending_ &&
+                        (pose.translation - pending_->translation).norm() <=
+                            options_.confirm_translation_diameters * diameter_ &&
+                        RotationAngle(pose.rotation, pending_->rotation) <= options_.confirm_rotation_deg * M_PI / 180.0;
+    pending_frames_ = agrees ? pending_frames_ + 1 : 1;
+    pending_ = pose;
+    result.signals["strong"] = strong;
+    result.signals["confirmations"] = pending_frames_;
+    if (!strong && pending_frames_ < options_.confirm_frames) accepted = -1;
+  } else if (accepted < 0) {
+    pending_.reset();
+    pending_frames_ = 0;
+  }
   int top = -1;
   for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
     if (attempt.hypotheses[i].diverged) continue;
@@ -756,8 +996,8 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   }
 
   result.state = attempt.ranked == 0 ? TrackState::kLost : TrackState::kRecovering;
-  result.signals = {{"candidate_masks", attempt.masks.size()}, {"hypotheses", attempt.ranked},
-                    {"tau_track", tau_track}, {"rho_accept", rho_accept}, {"accepted", accepted >= 0}};
+  result.signals.update({{"candidate_masks", attempt.masks.size()}, {"hypotheses", attempt.ranked},
+                         {"tau_track", tau_track}, {"rho_accept", rho_accept}, {"accepted", accepted >= 0}});
   const int reported = accepted >= 0 ? accepted : top;
   if (reported >= 0) {
     const RecoveryAttempt::Tried& tried = attempt.hypotheses[reported];

@@ -1,10 +1,14 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "tracker/detect/linemod_detector.h"
 #include "tracker/rrtrack/adaptive_threshold.h"
 #include "tracker/rrtrack/color_depth_segmenter.h"
 #include "tracker/refine/mask_renderer.h"
@@ -28,6 +32,7 @@ struct RRTrackOptions {
   RankerOptions ranker;
   ColorDepthSegmenterOptions segmenter;
   TemplateBankOptions template_bank;
+  LineModDetectorOptions detector;
 
   // Ablation switches (the paper's Table IV rows).
   bool use_recovery = true;             ///< false: loss is reported, refinement goes on
@@ -83,6 +88,32 @@ struct RRTrackOptions {
   /// Recovery work logged per recovering frame in signals.recovery (docs/episode_format.md):
   /// at most this many hypotheses (0: no log). Regions are logged up to search_candidates + 1.
   int log_recovery_hypotheses = 32;
+  /// Recovery searches the frame with the Detector (docs/tracker.md, "Detector"): its views are
+  /// the online anchors, written under the bank gate (Eq. 7). false: the segmenter's
+  /// whole-frame blob search and dual-bank retrieval only (as before the detector).
+  bool use_detector = true;
+  int detect_hypotheses = 2;  ///< best detections per frame that get a pose hypothesis
+  /// The predicted search region: a square of this many expected object sizes about the
+  /// position extrapolated from the image motion before the loss, grown by the motion.
+  double detect_region_sizes = 5.0;
+  /// The best detection's mask also gets the dual-bank retrieval's hypotheses (Eq. 10-11).
+  bool detect_retrieval = true;
+  /// Resampled pixels the detector may search per recovering frame (its cost: about 0.12 ms
+  /// per 1000 on one core, plus a little per template). Half goes to the predicted region
+  /// (shrunk about its centre when larger), half to the next vertical strip of the whole frame,
+  /// which is cut into as many strips as that half needs (the match's cost amortised over
+  /// frames; 0 strips: full_frame_search false).
+  double detect_budget_px = 80000.0;
+  bool full_frame_search = true;
+  /// A detection recovery is accepted at once on strong evidence (P* and S* this far above
+  /// their thresholds and depth inliers >= strong_depth_inliers); otherwise after
+  /// confirm_frames consecutive frames whose accepted hypotheses agree (within
+  /// confirm_translation_diameters and confirm_rotation_deg).
+  double strong_margin = 0.1;
+  double strong_depth_inliers = 0.8;
+  int confirm_frames = 2;
+  double confirm_translation_diameters = 0.5;
+  double confirm_rotation_deg = 30.0;
   int bank_write_interval = 10;     ///< frames between online anchors
   int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
 
@@ -112,6 +143,16 @@ class RRTrackTracker : public Tracker {
   struct Hypothesis;
   struct RecoveryAttempt;
   struct CandidateRegion;
+  /// What recovery needs of a detector view to turn a detection of it into a pose.
+  struct DetectorView {
+    /// The view's rotation with viewpoint compensation undone (as if its origin were on the axis).
+    Eigen::Matrix3d centred_rotation = Eigen::Matrix3d::Identity();
+    /// The projected origin minus the mask box centre, in units of the box size (sqrt area).
+    Eigen::Vector2d origin_offset = Eigen::Vector2d::Zero();
+    double origin_depth = 0.0;  ///< the origin's z, metres
+    /// The origin's z minus the median measured depth in the mask; NaN without depth.
+    double depth_offset = std::numeric_limits<double>::quiet_NaN();
+  };
   TrackResult TrackLocally(const Frame& frame);
   /// Recovery (the paper's Sec. III-E), in stages, each adding to `attempt`: the local
   /// hypothesis, the candidate regions ranked by bank similarity, the retrieval hypotheses of
@@ -120,6 +161,12 @@ class RRTrackTracker : public Tracker {
   void TryLocalHypothesis(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   std::vector<CandidateRegion> RankCandidateRegions(const Frame& frame, RecoveryAttempt& attempt,
                                                     TrackResult& result) const;
+  /// The detector's stage: the predicted region and one strip of the frame searched, each of
+  /// the best detect_hypotheses detections turned into a pose from its view (rotation with
+  /// viewpoint compensation, translation from the box and the depth or the scale).
+  void TryDetections(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
+  /// Adds the verified observation as a detector view (the online anchor's twin).
+  void AddDetectorView(const Frame& frame, const cv::Mat& mask, const Rigid3d& cam_from_obj, TrackResult* result);
   void TryRetrievalHypotheses(const Frame& frame, const CandidateRegion& region, RecoveryAttempt& attempt,
                               TrackResult& result);
   /// Refines, renders and ranks one hypothesis against the region it came from.
@@ -160,6 +207,21 @@ class RRTrackTracker : public Tracker {
   /// the scale reference for a depth guess where the sensor gives none.
   double reference_area_px_ = 1.0;
   double reference_depth_ = 0.0;
+
+  std::unique_ptr<Detector> detector_;
+  std::vector<DetectorView> detector_views_;  ///< by the view id given to the detector
+  /// The last stable frames' mask box centres and sizes (px), newest last: the image motion
+  /// the search region is extrapolated with.
+  struct Sighting {
+    int frame = 0;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double size_px = 0.0;
+  };
+  std::deque<Sighting> sightings_;
+  int recovering_frames_ = 0;  ///< recovery frames since the loss (selects the strip)
+  /// A detection recovery waiting for confirmation: its pose and the frames that agreed.
+  std::optional<Rigid3d> pending_;
+  int pending_frames_ = 0;
 };
 
 }  // namespace rrbench
