@@ -123,6 +123,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   }
   if (log_recovery_hypotheses < 0) throw InputError(source, "log_recovery_hypotheses", "expected >= 0");
   if (detect_hypotheses < 1) throw InputError(source, "detect_hypotheses", "expected >= 1");
+  if (detect_fallback_interval < 1) throw InputError(source, "detect_fallback_interval", "expected >= 1");
   if (!(detect_region_sizes > 0.0)) throw InputError(source, "detect_region_sizes", "expected > 0");
   if (!(detect_budget_px >= 1000.0)) throw InputError(source, "detect_budget_px", "expected >= 1000");
   if (!(strong_margin >= 0.0)) throw InputError(source, "strong_margin", "expected >= 0");
@@ -185,6 +186,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"detect_hypotheses", detect_hypotheses},
           {"detect_region_sizes", detect_region_sizes},
           {"detect_retrieval", detect_retrieval},
+          {"detect_fallback_interval", detect_fallback_interval},
           {"detect_budget_px", detect_budget_px},
           {"full_frame_search", full_frame_search},
           {"strong_margin", strong_margin},
@@ -260,6 +262,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("detect_hypotheses", options.detect_hypotheses);
   reader.Read("detect_region_sizes", options.detect_region_sizes);
   reader.Read("detect_retrieval", options.detect_retrieval);
+  reader.Read("detect_fallback_interval", options.detect_fallback_interval);
   reader.Read("detect_budget_px", options.detect_budget_px);
   reader.Read("full_frame_search", options.full_frame_search);
   reader.Read("strong_margin", options.strong_margin);
@@ -690,7 +693,7 @@ std::vector<RRTrackTracker::CandidateRegion> RRTrackTracker::RankCandidateRegion
 }
 
 void RRTrackTracker::TryRetrievalHypotheses(const Frame& frame, const CandidateRegion& region,
-                                            RecoveryAttempt& attempt, TrackResult& result) {
+                                            RecoveryAttempt& attempt, TrackResult& result, bool allow_fallback) {
   const Segmentation& mask = *region.mask;
   const Descriptor& descriptor = region.descriptor;
   const double surface_depth = MedianDepthInMask(frame.depth, mask.mask);
@@ -712,7 +715,7 @@ void RRTrackTracker::TryRetrievalHypotheses(const Frame& frame, const CandidateR
   for (const TemplateMatch& match : online_bank_.TopK(descriptor, options_.retrieval_k)) {
     if (match.similarity >= online_floor) candidates.emplace_back(match, "online");
   }
-  if (candidates.empty()) {
+  if (candidates.empty() && allow_fallback) {
     for (const TemplateMatch& match : offline_bank_->TopK(descriptor, options_.fallback_k)) {
       candidates.emplace_back(match, "fallback");
     }
@@ -945,7 +948,7 @@ void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt,
     Charge(result.module_ms, "descriptor", start);
     if (descriptor.size() > 0) {
       const CandidateRegion candidate{&mask, std::move(descriptor), -2.0, retrieval_region};
-      TryRetrievalHypotheses(frame, candidate, attempt, result);
+      TryRetrievalHypotheses(frame, candidate, attempt, result, false);
     }
   }
 }
@@ -962,7 +965,8 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   const bool detector_used = detector_ && detector_->view_count() > 0;
   const size_t regions_before = attempt.regions.size();
   if (detector_used) TryDetections(frame, attempt, result);
-  if (!detector_used || attempt.regions.size() == regions_before) {
+  if (!detector_used || (attempt.regions.size() == regions_before &&
+                         (recovering_frames_ - 1) % options_.detect_fallback_interval == 0)) {
     for (const CandidateRegion& region : RankCandidateRegions(frame, attempt, result)) {
       TryRetrievalHypotheses(frame, region, attempt, result);
     }

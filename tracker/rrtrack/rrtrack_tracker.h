@@ -96,8 +96,12 @@ struct RRTrackOptions {
   /// The predicted search region: a square of this many expected object sizes about the
   /// position extrapolated from the image motion before the loss, grown by the motion.
   double detect_region_sizes = 5.0;
-  /// The best detection's mask also gets the dual-bank retrieval's hypotheses (Eq. 10-11).
+  /// The best detection's mask also gets the dual-bank retrieval's hypotheses (Eq. 10-11) that
+  /// pass their bank's threshold (no fallback sweep).
   bool detect_retrieval = true;
+  /// When the detector finds nothing, the segmenter's blob search and retrieval run on every
+  /// this many-th recovering frame only (they cost about 80 ms).
+  int detect_fallback_interval = 4;
   /// Resampled pixels the detector may search per recovering frame (its cost: about 0.12 ms
   /// per 1000 on one core, plus a little per template). Half goes to the predicted region
   /// (shrunk about its centre when larger), half to the next vertical strip of the whole frame,
@@ -167,8 +171,9 @@ class RRTrackTracker : public Tracker {
   void TryDetections(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// Adds the verified observation as a detector view (the online anchor's twin).
   void AddDetectorView(const Frame& frame, const cv::Mat& mask, const Rigid3d& cam_from_obj, TrackResult* result);
+  /// `allow_fallback`: when no template passes its bank's threshold, the wider offline sweep.
   void TryRetrievalHypotheses(const Frame& frame, const CandidateRegion& region, RecoveryAttempt& attempt,
-                              TrackResult& result);
+                              TrackResult& result, bool allow_fallback = true);
   /// Refines, renders and ranks one hypothesis against the region it came from.
   void Consider(const Frame& frame, const Rigid3d& initial, const Segmentation& mask, int region,
                 const char* source, double similarity, RecoveryAttempt& attempt, TrackResult& result);

@@ -1,6 +1,7 @@
 #include "tracker/rrtrack/rrtrack_tracker.h"
 
 #include <catch2/catch.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "dataset/core/random.h"
 #include "dataset/core/surface_sampling.h"
@@ -28,13 +29,14 @@ double AddS(const std::vector<Eigen::Vector3d>& points, const Rigid3d& estimate,
 }
 
 /// A sequence in which the object moves slowly, leaves the view for `absent` frames and comes
-/// back elsewhere, turned by 40 degrees.
+/// back elsewhere, turned by `turn_deg` degrees.
 struct Sequence {
   std::vector<testing::TestView> views;
   std::vector<bool> visible;
 };
 
-Sequence VanishAndReappear(const testing::TestAsset& asset, int before, int absent, int after) {
+Sequence VanishAndReappear(const testing::TestAsset& asset, int before, int absent, int after,
+                           double turn_deg = 40.0) {
   testing::TestScene scene(asset);
   const Intrinsics camera = testing::TestIntrinsics();
   SensorModel tof;
@@ -54,7 +56,7 @@ Sequence VanishAndReappear(const testing::TestAsset& asset, int before, int abse
   }
   const Rigid3d away(pose.rotation, Eigen::Vector3d(1.5, 0.0, 0.45));  // far out of view
   for (int i = 0; i < absent; ++i) add(away, false);
-  pose = Rigid3d(pose.rotation * AxisAngleRotation(Eigen::Vector3d::UnitX(), 40.0 * M_PI / 180.0),
+  pose = Rigid3d(pose.rotation * AxisAngleRotation(Eigen::Vector3d::UnitX(), turn_deg * M_PI / 180.0),
                  Eigen::Vector3d(0.04, -0.02, 0.5));
   for (int i = 0; i < after; ++i) {
     add(pose, true);
@@ -122,6 +124,41 @@ TEST_CASE("rrtrack reports the loss and recovers after the object comes back; po
   run("poseonly", po_lost, po_recovered);
   CHECK(po_lost == 0);
   CHECK(po_recovered == -1);
+}
+
+TEST_CASE("rrtrack's detector finds the object where it reappears, and its pose is accepted", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const int before = 8, absent = 4, after = 6;
+  // The same aspect as before the loss, 6 cm away in the image: the detector's first view holds it.
+  const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0);
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+  for (const bool use_detector : {true, false}) {
+    INFO("use_detector " << use_detector);
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["use_detector"] = use_detector;
+    const TrackerFactory factory(config, "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    std::string accepted_source;
+    bool detected_on_target = false;
+    for (size_t i = 1; i < sequence.views.size(); ++i) {
+      const TrackResult result = tracker->Track(sequence.views[i].frame);
+      if (!sequence.visible[i] || !result.signals.contains("recovery")) continue;
+      const cv::Rect truth = cv::boundingRect(sequence.views[i].visible_mask);
+      for (const nlohmann::json& region : result.signals["recovery"]["regions"]) {
+        if (region["source"] != "detect") continue;
+        const cv::Rect box(region["box"][0], region["box"][1], region["box"][2], region["box"][3]);
+        if ((box & truth).area() > 0.5 * (box | truth).area()) detected_on_target = true;
+      }
+      for (const nlohmann::json& hypothesis : result.signals["recovery"]["hypotheses"]) {
+        // The source of the region the accepted hypothesis was made for.
+        if (hypothesis["accepted"]) accepted_source = result.signals["recovery"]["regions"][hypothesis["region"].get<int>()]["source"];
+      }
+    }
+    CHECK(detected_on_target == use_detector);
+    INFO("accepted from a region of source " << accepted_source);
+    CHECK(accepted_source == (use_detector ? "detect" : "search"));
+  }
 }
 
 TEST_CASE("rrtrack without recovery never leaves local tracking", "[rrtrack]") {
