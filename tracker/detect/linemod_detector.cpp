@@ -276,7 +276,7 @@ ViewOutcome LineModDetector::AddView(const cv::Mat& bgr, const cv::Mat& mask, in
   LineModView& stored = impl_->views[slot];
   stored.view = view;
   stored.size_px = size_px;
-  stored.color = HueSaturationHistogram(bgr, mask);
+  stored.color = HueSaturationHistogram(bgr(box), mask(box));
   stored.age = ++impl_->clock;
   int next_id = static_cast<int>(impl_->templates.size());
   size_t index = 0;

@@ -875,14 +875,16 @@ void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt,
   if (region.area() > 0) found = detector_->Detect(frame.rgb, region, size);
   int strips = 0, strip = -1;
   if (options_.full_frame_search) {
-    // One strip per frame, overlapping its neighbours by two object sizes.
+    // One tile of the whole frame per frame, tiles overlapping by two object sizes, each within
+    // the other half of the budget.
     const int overlap = static_cast<int>(std::ceil(2.0 * size));
-    strips = std::max(1, static_cast<int>(std::ceil(k.width * static_cast<double>(k.height) / half_budget)));
-    strips = std::min(strips, std::max(1, k.width / std::max(1, overlap)));
+    const int side = std::max(overlap + 1, static_cast<int>(std::sqrt(half_budget)) - 2 * overlap);
+    const int columns = (k.width + side - 1) / side, rows = (k.height + side - 1) / side;
+    strips = columns * rows;
     strip = (recovering_frames_ - 1) % strips;
-    const int width = (k.width + strips - 1) / strips;
-    const cv::Rect strip_box = cv::Rect(strip * width - overlap, 0, width + 2 * overlap, k.height) & image;
-    for (const Detection& detection : detector_->Detect(frame.rgb, strip_box, size)) found.push_back(detection);
+    const int column = strip % columns, row = strip / columns;
+    const cv::Rect tile = cv::Rect(column * side - overlap, row * side - overlap, side + 2 * overlap, side + 2 * overlap) & image;
+    for (const Detection& detection : detector_->Detect(frame.rgb, tile, size)) found.push_back(detection);
   }
   std::stable_sort(found.begin(), found.end(), [](const Detection& a, const Detection& b) { return a.score > b.score; });
   found = SuppressOverlaps(found, options_.detector.nms_iou, options_.detector.max_detections);
@@ -890,8 +892,8 @@ void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt,
   result.signals["detector"] = {{"region", {region.x, region.y, region.width, region.height}},
                                 {"expected_size", size},
                                 {"factor", factor},
-                                {"strip", strip},
-                                {"strips", strips},
+                                {"tile", strip},
+                                {"tiles", strips},
                                 {"detections", found.size()}};
 
   for (size_t i = 0; i < found.size(); ++i) {

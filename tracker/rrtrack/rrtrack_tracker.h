@@ -104,9 +104,9 @@ struct RRTrackOptions {
   int detect_fallback_interval = 4;
   /// Resampled pixels the detector may search per recovering frame (its cost: about 0.12 ms
   /// per 1000 on one core, plus a little per template). Half goes to the predicted region
-  /// (shrunk about its centre when larger), half to the next vertical strip of the whole frame,
-  /// which is cut into as many strips as that half needs (the match's cost amortised over
-  /// frames; 0 strips: full_frame_search false).
+  /// (shrunk about its centre when larger), half to the next square tile of the whole frame,
+  /// which is cut into as many tiles as that half needs (the match's cost amortised over
+  /// frames; full_frame_search false: the region only).
   double detect_budget_px = 80000.0;
   bool full_frame_search = true;
   /// A detection recovery is accepted at once on strong evidence (P* and S* this far above
