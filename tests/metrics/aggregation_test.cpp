@@ -67,7 +67,7 @@ TEST_CASE("The visibility threshold is an argument and picks the evaluated frame
   CHECK_THROWS(ComputeScores("m", records, context.families, context.objects, {}, options));
 }
 
-TEST_CASE("A family without evaluated frames is left out of MEAN; no timing gives NaN FPS", "[aggregation]") {
+TEST_CASE("A family without evaluated frames is left out of MEAN, and no timing gives NaN FPS", "[aggregation]") {
   std::vector<FrameErrorRecord> records = ReadFrameErrorsCsv(kData + "aggregation_case.csv");
   for (FrameErrorRecord& record : records) {
     if (record.family == "beta") record.visib_fract = 0.0;

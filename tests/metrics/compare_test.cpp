@@ -14,7 +14,7 @@ nlohmann::json Scores(double adds_ar, double delay) {
     "runtime": {"all": {"mean_total_ms": 18.0}}})");
 }
 
-TEST_CASE("Identical scores compare equal; options, runtime and outcomes are not scores", "[compare]") {
+TEST_CASE("Identical scores compare equal, and options, runtime and outcomes are not scores", "[compare]") {
   const Comparison comparison = CompareScores(Scores(73.5, 2.0), Scores(73.5, 2.0), CompareOptions{});
   CHECK(comparison.beyond == 0);
   REQUIRE(comparison.scores.size() == 4);  // mean.adds_ar, mean.frames, mean.fps, events.all.median_delay
@@ -23,7 +23,7 @@ TEST_CASE("Identical scores compare equal; options, runtime and outcomes are not
   CHECK(ComparisonToMarkdown(comparison, CompareOptions{}, false).find("0 beyond tolerance") != std::string::npos);
 }
 
-TEST_CASE("A change beyond the tolerance is reported; within it is not", "[compare]") {
+TEST_CASE("A change beyond the tolerance is reported, within it is not", "[compare]") {
   CompareOptions options;
   options.tolerance = 0.5;
   CHECK(CompareScores(Scores(73.5, 2.0), Scores(73.1, 2.0), options).beyond == 0);

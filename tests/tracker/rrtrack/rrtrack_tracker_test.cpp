@@ -36,7 +36,8 @@ struct Sequence {
 };
 
 Sequence VanishAndReappear(const testing::TestAsset& asset, int before, int absent, int after,
-                           double turn_deg = 40.0) {
+                           double turn_deg = 40.0,
+                           const Eigen::Vector3d& reappear_at = Eigen::Vector3d(0.04, -0.02, 0.5)) {
   testing::TestScene scene(asset);
   const Intrinsics camera = testing::TestIntrinsics();
   SensorModel tof;
@@ -57,7 +58,7 @@ Sequence VanishAndReappear(const testing::TestAsset& asset, int before, int abse
   const Rigid3d away(pose.rotation, Eigen::Vector3d(1.5, 0.0, 0.45));  // far out of view
   for (int i = 0; i < absent; ++i) add(away, false);
   pose = Rigid3d(pose.rotation * AxisAngleRotation(Eigen::Vector3d::UnitX(), turn_deg * M_PI / 180.0),
-                 Eigen::Vector3d(0.04, -0.02, 0.5));
+                 reappear_at);
   for (int i = 0; i < after; ++i) {
     add(pose, true);
     pose = Rigid3d(pose.rotation, pose.translation + Eigen::Vector3d(-0.001, 0.0, 0.0));
@@ -85,11 +86,13 @@ TEST_CASE("rrtrack follows slow motion with high mask agreement", "[rrtrack]") {
   }
 }
 
-TEST_CASE("rrtrack reports the loss and recovers after the object comes back; poseonly does not",
+TEST_CASE("rrtrack reports the loss and recovers after the object comes back, poseonly does not",
           "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const int before = 8, absent = 6, after = 10;
-  const Sequence sequence = VanishAndReappear(asset, before, absent, after);
+  // It comes back turned by 40 degrees and 14 cm (about 160 px) from where it left: outside the
+  // refiner's basin, so only a search finds it.
+  const Sequence sequence = VanishAndReappear(asset, before, absent, after, 40.0, Eigen::Vector3d(0.12, -0.06, 0.5));
   const std::vector<Eigen::Vector3d> points = SampleSurface(asset.mesh, 300, 3).points;
   const double threshold = 0.1 * asset.info.diameter;
   const ObjectModel object{asset.mesh, asset.info, asset.name};
