@@ -31,20 +31,23 @@ void ScoreOptions::Check() const {
 AccuracyScores ScoreFrames(const std::vector<const FrameErrorRecord*>& frames, const ScoreOptions& options) {
   AccuracyScores scores;
   scores.frames = static_cast<int>(frames.size());
-  std::vector<double> add, adds, add_metres, adds_metres;
+  std::vector<double> add, adds, add_mm, adds_mm;
   for (const FrameErrorRecord* record : frames) {
     if (!record->has_estimate) ++scores.missing;
-    add.push_back(record->error.add / record->diameter);
-    adds.push_back(record->error.adds / record->diameter);
-    add_metres.push_back(record->error.add);
-    adds_metres.push_back(record->error.adds);
+    // Millimetres over millimetres: an error of exactly 0.1 d in the files is exactly the
+    // threshold here too (the division is correctly rounded), so `<` leaves it out as BOP does.
+    add.push_back(record->error.add / record->diameter_mm);
+    adds.push_back(record->error.adds / record->diameter_mm);
+    add_mm.push_back(record->error.add);
+    adds_mm.push_back(record->error.adds);
   }
+  const double absolute_threshold_mm = 1000.0 * options.absolute_threshold;
   scores.add_auc = Auc(add, options.threshold_fraction, options.auc_method);
   scores.adds_auc = Auc(adds, options.threshold_fraction, options.auc_method);
   scores.add_ar = RecallAt(add, options.threshold_fraction);
   scores.adds_ar = RecallAt(adds, options.threshold_fraction);
-  scores.add_auc_absolute = Auc(add_metres, options.absolute_threshold, options.auc_method);
-  scores.adds_auc_absolute = Auc(adds_metres, options.absolute_threshold, options.auc_method);
+  scores.add_auc_absolute = Auc(add_mm, absolute_threshold_mm, options.auc_method);
+  scores.adds_auc_absolute = Auc(adds_mm, absolute_threshold_mm, options.auc_method);
   return scores;
 }
 

@@ -25,7 +25,7 @@ class Signature {
 };
 
 /// Version of the error computation; bump it when ComputeFrameErrors changes its output.
-constexpr const char* kFrameErrorsVersion = "rrbench-frame-errors/1";
+constexpr const char* kFrameErrorsVersion = "rrbench-frame-errors/2";
 
 /// The signature of one method's frame errors: kFrameErrorsVersion, the error and model-point
 /// options, the content of every results file, and the benchmark files the errors depend on

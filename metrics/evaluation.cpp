@@ -61,7 +61,11 @@ EvalOutput Evaluate(const EvalOptions& options) {
                              : LoadObjectModels(options.bench_dir / "models", funnel_objects, options.model_points);
   output.funnel = ComputeRecoveryFunnel(truth, funnel_models, matched, funnel_options, source);
   output.scores_json["recovery_funnel"] = FunnelToJson(output.funnel, truth.families);
+  int results_projected = 0;
+  for (const FrameResult& result : loaded.results) results_projected += result.rotation_projected ? 1 : 0;
   output.scores_json["diagnostics"] = {{"results_read", loaded.results.size()},
+                                       {"results_rotations_projected", results_projected},
+                                       {"gt_rotations_projected", truth.rotations_projected},
                                        {"results_matched", matched.by_frame.size()},
                                        {"results_outside_episodes", matched.unmatched},
                                        {"episode_images", records.size()},

@@ -13,8 +13,8 @@ namespace rrbench::metrics {
 namespace {
 
 const char* const kHeader =
-    "scene_id,episode_id,im_id,obj_id,family,visib_fract,diameter_m,has_estimate,add_m,adds_m,"
-    "add_point_recall,adds_point_recall,rotation_error_deg,translation_error_m,time_s,state";
+    "scene_id,episode_id,im_id,obj_id,family,visib_fract,diameter_mm,has_estimate,add_mm,adds_mm,"
+    "add_point_recall,adds_point_recall,rotation_error_deg,translation_error_mm,time_s,state";
 constexpr int kColumns = 16;
 
 std::string Number(double value) {
@@ -35,7 +35,18 @@ double ParseDouble(const std::string& text, const std::string& file, const std::
   return value;
 }
 
+Rigid3d InMillimetres(const Rigid3d& pose, const std::optional<Eigen::Vector3d>& file_translation_mm) {
+  return Rigid3d(pose.rotation, file_translation_mm ? *file_translation_mm : Eigen::Vector3d(pose.translation * 1000.0));
+}
+
 }  // namespace
+
+ObjectModel ObjectModelFromMetres(std::vector<Eigen::Vector3d> points, double diameter) {
+  std::vector<Eigen::Vector3d> points_mm;
+  points_mm.reserve(points.size());
+  for (const Eigen::Vector3d& point : points) points_mm.push_back(1000.0 * point);
+  return ObjectModel{ModelPoints(std::move(points)), diameter, ModelPoints(std::move(points_mm)), 1000.0 * diameter};
+}
 
 void ErrorOptions::Check() const {
   if (!(point_threshold_fraction > 0.0) || !std::isfinite(point_threshold_fraction)) {
@@ -64,7 +75,7 @@ std::vector<FrameErrorRecord> ComputeFrameErrors(const GroundTruth& truth,
       record.obj_id = episode.info.obj_id;
       record.family = episode.family;
       record.visib_fract = frame.visib_fract;
-      record.diameter = model->second.diameter;
+      record.diameter_mm = model->second.diameter_mm;
       const auto result = results.by_frame.find({episode.scene_id, episode.info.episode_id, frame.im_id});
       const FrameResult* estimate = result == results.by_frame.end() ? nullptr : &result->second;
       if (estimate) {
@@ -84,9 +95,11 @@ std::vector<FrameErrorRecord> ComputeFrameErrors(const GroundTruth& truth,
       return;
     }
     record.has_estimate = true;
-    record.error = ComputePoseError(models.at(record.obj_id).points, frames[i]->cam_from_obj,
-                                    *estimates[i]->cam_from_obj,
-                                    options.point_threshold_fraction * record.diameter);
+    // In the files' millimetres: a distance of exactly 0.1 d there is a tie, as bop_toolkit sees it.
+    record.error = ComputePoseError(models.at(record.obj_id).points_mm,
+                                    InMillimetres(frames[i]->cam_from_obj, frames[i]->file_translation_mm),
+                                    InMillimetres(*estimates[i]->cam_from_obj, estimates[i]->file_translation_mm),
+                                    options.point_threshold_fraction * record.diameter_mm);
   });
   return records;
 }
@@ -96,7 +109,7 @@ void WriteFrameErrorsCsv(const std::vector<FrameErrorRecord>& records, const std
   std::string text = "# " + comment + "\n" + kHeader + "\n";
   for (const FrameErrorRecord& r : records) {
     text += std::to_string(r.scene_id) + "," + std::to_string(r.episode_id) + "," + std::to_string(r.im_id) + "," +
-            std::to_string(r.obj_id) + "," + r.family + "," + Number(r.visib_fract) + "," + Number(r.diameter) +
+            std::to_string(r.obj_id) + "," + r.family + "," + Number(r.visib_fract) + "," + Number(r.diameter_mm) +
             "," + (r.has_estimate ? "1" : "0") + "," + Number(r.error.add) + "," + Number(r.error.adds) + "," +
             Number(r.error.add_point_recall) + "," + Number(r.error.adds_point_recall) + "," +
             Number(r.error.rotation_error * 180.0 / M_PI) + "," + Number(r.error.translation_error) + "," +
@@ -138,7 +151,7 @@ std::vector<FrameErrorRecord> ReadFrameErrorsCsv(const std::filesystem::path& pa
     r.obj_id = static_cast<int>(ParseDouble(cells[3], file, where));
     r.family = cells[4];
     r.visib_fract = ParseDouble(cells[5], file, where);
-    r.diameter = ParseDouble(cells[6], file, where);
+    r.diameter_mm = ParseDouble(cells[6], file, where);
     r.has_estimate = cells[7] == "1";
     r.error.add = ParseDouble(cells[8], file, where);
     r.error.adds = ParseDouble(cells[9], file, where);

@@ -23,6 +23,7 @@ GroundTruth LoadGroundTruth(const fs::path& bench_dir) {
     for (int scene_id : family.scene_ids) {
       const fs::path scene_dir = SceneDir(bench_dir, family.name, scene_id);
       const BopScene scene = ReadBopScene(scene_dir);
+      truth.rotations_projected += scene.rotations_projected;
       if (scene.gt_info.empty()) {
         throw InputError((scene_dir / "scene_gt_info.json").string(), "",
                          "a scene_gt_info.json with visib_fract (it decides the evaluated frames)");
@@ -55,8 +56,9 @@ GroundTruth LoadGroundTruth(const fs::path& bench_dir) {
                              "an entry for gt index " + std::to_string(info.gt_index));
           }
           const GtInfo& visibility = gt_info->second[info.gt_index];
-          episode.frames.push_back(
-              GtFrame{im_id, gt->second[info.gt_index].cam_from_obj, visibility.visib_fract, visibility.bbox_visib});
+          const GtPose& pose = gt->second[info.gt_index];
+          episode.frames.push_back(GtFrame{im_id, pose.cam_from_obj, visibility.visib_fract, visibility.bbox_visib,
+                                           pose.file_translation_mm});
         }
         truth.episodes.push_back(std::move(episode));
       }

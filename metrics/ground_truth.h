@@ -3,6 +3,7 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -21,6 +22,9 @@ struct GtFrame {
   /// scene_gt_info.json's bbox_visib: [x, y, width, height] of the visible mask, pixels
   /// (width -1 or 0 when nothing is visible).
   std::array<int, 4> bbox_visib = {-1, -1, -1, -1};
+  /// cam_t_m2c exactly as scene_gt.json writes it (millimetres); empty for a pose not read from
+  /// a file (then 1000 * cam_from_obj.translation stands in).
+  std::optional<Eigen::Vector3d> file_translation_mm;
 };
 
 /// A tracking episode with the ground truth of each of its images that has one.
@@ -45,6 +49,9 @@ struct GroundTruth {
   std::map<int, ObjectInfo> objects;  ///< by obj_id
   std::vector<GtEpisode> episodes;
   std::vector<GtEvent> events;
+  /// Near-rotations of the scenes' scene_gt.json and scene_camera.json projected onto the nearest
+  /// rotation when read (BopScene::rotations_projected, summed).
+  int rotations_projected = 0;
 };
 
 /// `bench_dir`/<family>/<scene_id, 6 digits>: the folder of one scene.

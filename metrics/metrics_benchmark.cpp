@@ -53,7 +53,7 @@ MetricsBenchmarkResult RunMetricsBenchmark(const MetricsBenchmarkOptions& option
   for (int obj_id = 1; obj_id <= 4; ++obj_id) {
     const Eigen::Vector3d half(0.03 + 0.01 * obj_id, 0.05, 0.02 + 0.02 * obj_id);
     std::vector<Eigen::Vector3d> points = BoxSurface(rng, options.points, half);
-    models.emplace(obj_id, ObjectModel{ModelPoints(points), 2.0 * half.norm()});
+    models.emplace(obj_id, ObjectModelFromMetres(points, 2.0 * half.norm()));
     truth.objects[obj_id] = ObjectInfo{"box" + std::to_string(obj_id), truth.families[(obj_id - 1) / 2]};
   }
   MatchedResults results;

@@ -22,14 +22,19 @@ std::map<int, ObjectModel> LoadObjectModels(const std::filesystem::path& models_
       throw InputError((models_dir / "models_info.json").string(), std::to_string(obj_id), "an entry for this obj_id");
     }
     const std::filesystem::path path = ModelPath(models_dir, obj_id);
-    MeshLoadOptions load;
-    load.scale_to_metres = 0.001;
-    const Mesh mesh = LoadMesh(path, load);
+    MeshLoadOptions as_stored;  // millimetres, each vertex exactly as the PLY holds it
+    as_stored.scale_to_metres = 1.0;
+    const Mesh mesh = LoadMesh(path, as_stored);
     if (!(info->second.diameter > 0.0)) {
       throw InputError((models_dir / "models_info.json").string(), std::to_string(obj_id) + ".diameter", "a diameter > 0");
     }
-    models.emplace(obj_id, ObjectModel{ModelPoints(SubsampleVertices(mesh.vertices, options.max_points, options.seed)),
-                                       info->second.diameter});
+    const std::vector<Eigen::Vector3d> points_mm = SubsampleVertices(mesh.vertices, options.max_points, options.seed);
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(points_mm.size());
+    for (const Eigen::Vector3d& point : points_mm) points.push_back(point * 0.001);  // as LoadMesh scales
+    const double diameter_mm = info->second.file_diameter_mm ? *info->second.file_diameter_mm : 1000.0 * info->second.diameter;
+    models.emplace(obj_id, ObjectModel{ModelPoints(std::move(points)), info->second.diameter, ModelPoints(points_mm),
+                                       diameter_mm});
   }
   return models;
 }

@@ -142,7 +142,7 @@ cv::Mat EpisodeTimeline(const std::string& title, const std::vector<const FrameE
     const FrameErrorRecord& r = *records[i];
     const double x_next = i + 1 < records.size() ? records[i + 1]->im_id : r.im_id + 1;
     if (r.has_estimate) {
-      error_line.push_back(error_axes.Map(r.im_id, std::min(r.error.adds / r.diameter, y_max)));
+      error_line.push_back(error_axes.Map(r.im_id, std::min(r.error.adds / r.diameter_mm, y_max)));
     } else {
       if (error_line.size() > 1) cv::polylines(image, error_line, false, PaletteColor(0), 2, cv::LINE_AA);
       error_line.clear();
@@ -201,7 +201,7 @@ std::vector<fs::path> WritePlots(const std::vector<MethodScores>& methods,
         std::vector<double> errors;
         for (const FrameErrorRecord& r : records[m]) {
           if (r.family != family || r.visib_fract < options.visib_threshold) continue;
-          errors.push_back((symmetric ? r.error.adds : r.error.add) / r.diameter);
+          errors.push_back((symmetric ? r.error.adds : r.error.add) / r.diameter_mm);
         }
         if (!errors.empty()) curves.push_back({methods[m].method, RecallCurve(errors, options.threshold_fraction, 101)});
       }

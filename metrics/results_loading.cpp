@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "dataset/core/atomic_file.h"
+#include "dataset/core/file_rotation.h"
 #include "dataset/core/input_error.h"
 
 namespace rrbench::metrics {
@@ -33,7 +34,7 @@ std::vector<FrameResult> ReadResultsFile(const fs::path& path) {
   throw InputError(path.string(), "", "a .jsonl or .csv results file");
 }
 
-Rigid3d ReadObInCamFile(const fs::path& path) {
+Rigid3d ReadObInCamFile(const fs::path& path, bool* projected) {
   std::istringstream stream(ReadFileToString(path));
   std::vector<double> values;
   std::string token;
@@ -55,10 +56,10 @@ Rigid3d ReadObInCamFile(const fs::path& path) {
   if (values.size() == 16 && !matrix.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-6)) {
     throw InputError(path.string(), "row 4", "0 0 0 1");
   }
-  const Rigid3d pose = Rigid3d::FromMatrix(matrix);
-  if (!IsRotation(pose.rotation, kResultsRotationTolerance)) {
-    throw InputError(path.string(), "rotation", "an orthonormal rotation with determinant 1 (tolerance 1e-3)");
-  }
+  Rigid3d pose = Rigid3d::FromMatrix(matrix);
+  const FileRotation rotation = CheckFileRotation(pose.rotation, path.string(), "rotation");
+  pose.rotation = rotation.rotation;
+  *projected = rotation.projected;
   return pose;
 }
 
@@ -78,7 +79,7 @@ std::vector<FrameResult> ReadObInCamFolder(const fs::path& folder, int scene_id,
     result.obj_id = obj_id;
     result.im_id = std::stoi(stem);
     result.score = 1.0;
-    result.cam_from_obj = ReadObInCamFile(entry.path());
+    result.cam_from_obj = ReadObInCamFile(entry.path(), &result.rotation_projected);
     results.push_back(result);
   }
   std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) { return a.im_id < b.im_id; });

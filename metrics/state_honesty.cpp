@@ -31,7 +31,7 @@ StateHonesty ScoreStateHonesty(const std::vector<std::vector<const FrameErrorRec
       const FrameErrorRecord& record = *episode[i];
       const bool confident = SaysConfident(record);
       const bool visible = record.visib_fract >= visib_threshold;
-      const bool correct = visible && record.error.adds < threshold_fraction * record.diameter;
+      const bool correct = visible && record.error.adds < threshold_fraction * record.diameter_mm;
       ++honesty.frames;
       if (!visible) {
         ++(confident ? honesty.absent_confident : honesty.absent_lost);

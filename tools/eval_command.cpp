@@ -78,6 +78,9 @@ void AddEvalCommand(CLI::App& app, Action& run) {
                 << metrics::ToMarkdown(metrics::RecoveryFunnelTable(output.scores.method, output.funnel,
                                                                     output.scores.families))
                 << '\n'
+                << "rotations projected onto the nearest rotation: "
+                << output.scores_json["diagnostics"]["results_rotations_projected"].get<int>() << " of the results, "
+                << output.scores_json["diagnostics"]["gt_rotations_projected"].get<int>() << " of the ground truth\n"
                 << "frame errors " << (output.cache_hit ? "reused from " : "written to ")
                 << output.frame_errors_path.string() << "\nscores written to " << output.scores_path.string()
                 << '\n';

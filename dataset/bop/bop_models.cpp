@@ -70,8 +70,8 @@ ModelInfo ReadEntry(const nlohmann::json& entry, const std::string& file,
     }
   }
   ModelInfo info;
-  info.diameter = ReadNumber(Field(entry, "diameter", file, prefix), file, prefix + ".diameter") /
-                  kMillimetresPerMetre;
+  info.file_diameter_mm = ReadNumber(Field(entry, "diameter", file, prefix), file, prefix + ".diameter");
+  info.diameter = *info.file_diameter_mm / kMillimetresPerMetre;
   if (info.diameter < 0.0) throw InputError(file, prefix + ".diameter", "expected >= 0");
   const char* axes[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "dataset/core/atomic_file.h"
+#include "dataset/core/file_rotation.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 
@@ -35,20 +36,21 @@ int ParseImageId(const std::string& key, const std::string& file) {
   return id;
 }
 
-Eigen::Matrix3d ReadRotation(const JsonReader& reader) {
+Eigen::Matrix3d ReadRotation(const JsonReader& reader, int& projected) {
   const std::vector<double> values = reader.Numbers(9);
   Eigen::Matrix3d rotation;
   for (int i = 0; i < 9; ++i) rotation(i / 3, i % 3) = values[i];
-  if (!IsRotation(rotation, kRotationFileTolerance)) {
-    reader.Fail("expected an orthonormal rotation with determinant 1 (tolerance 1e-4)");
-  }
-  return rotation;
+  const FileRotation checked = CheckFileRotation(rotation, reader.file(), reader.path());
+  if (checked.projected) ++projected;
+  return checked.rotation;
 }
 
-Eigen::Vector3d ReadTranslationMm(const JsonReader& reader) {
+Eigen::Vector3d ReadMillimetres(const JsonReader& reader) {
   const std::vector<double> values = reader.Numbers(3);
-  return Eigen::Vector3d(values[0], values[1], values[2]) / 1000.0;
+  return Eigen::Vector3d(values[0], values[1], values[2]);
 }
+
+Eigen::Vector3d ReadTranslationMm(const JsonReader& reader) { return ReadMillimetres(reader) / 1000.0; }
 
 nlohmann::json RotationJson(const Eigen::Matrix3d& rotation) {
   nlohmann::json values = nlohmann::json::array();
@@ -191,7 +193,8 @@ BopScene ReadBopScene(const fs::path& scene_dir) {
     camera.depth_scale = entry.Has("depth_scale") ? entry["depth_scale"].Number() : 1.0;
     if (!(camera.depth_scale > 0.0)) entry["depth_scale"].Fail("expected a positive number");
     if (entry.Has("cam_R_w2c") || entry.Has("cam_t_w2c")) {
-      camera.cam_from_world = Rigid3d(ReadRotation(entry["cam_R_w2c"]), ReadTranslationMm(entry["cam_t_w2c"]));
+      camera.cam_from_world =
+          Rigid3d(ReadRotation(entry["cam_R_w2c"], scene.rotations_projected), ReadTranslationMm(entry["cam_t_w2c"]));
     }
     camera.extra = UnknownMembers(item.value(), {"cam_K", "depth_scale", "cam_R_w2c", "cam_t_w2c", "width", "height"});
     scene.cameras[image_id] = camera;
@@ -226,7 +229,9 @@ BopScene ReadBopScene(const fs::path& scene_dir) {
       const JsonReader entry = list[i];
       GtPose pose;
       pose.obj_id = entry["obj_id"].Int();
-      pose.cam_from_obj = Rigid3d(ReadRotation(entry["cam_R_m2c"]), ReadTranslationMm(entry["cam_t_m2c"]));
+      pose.file_translation_mm = ReadMillimetres(entry["cam_t_m2c"]);
+      pose.cam_from_obj =
+          Rigid3d(ReadRotation(entry["cam_R_m2c"], scene.rotations_projected), *pose.file_translation_mm / 1000.0);
       pose.extra = UnknownMembers(entry.value(), {"obj_id", "cam_R_m2c", "cam_t_m2c"});
       poses.push_back(pose);
     }

@@ -28,6 +28,10 @@ struct CameraInfo {
 struct GtPose {
   int obj_id = 0;
   Rigid3d cam_from_obj;  ///< metres
+  /// cam_t_m2c exactly as scene_gt.json writes it (millimetres), set by ReadBopScene: the
+  /// evaluation measures distances in the files' millimetres, as bop_toolkit does, and the
+  /// metres of `cam_from_obj` cannot give these numbers back bit for bit.
+  std::optional<Eigen::Vector3d> file_translation_mm;
   nlohmann::json extra = nlohmann::json::object();
 };
 
@@ -41,6 +45,9 @@ struct BopScene {
   std::map<int, CameraInfo> cameras;
   std::map<int, std::vector<GtPose>> gt;
   std::map<int, std::vector<GtInfo>> gt_info;
+  /// Near-rotations of scene_gt.json and scene_camera.json that ReadBopScene projected onto the
+  /// nearest rotation (CheckFileRotation).
+  int rotations_projected = 0;
 };
 
 /// How depth images are stored.
@@ -49,12 +56,13 @@ enum class DepthFormat {
   kExr32,  ///< depth/NNNNNN.exr, one float32 channel "Z", value * depth_scale = mm (rrbench option)
 };
 
-/// Tolerance on |R^T R - I| (max entry) and |det R - 1| for rotations read from files.
+/// Tolerance on |R^T R - I| (max entry) and |det R - 1| for the symmetries of models_info.json.
 constexpr double kRotationFileTolerance = 1e-4;
 
 /// Reads scene_camera.json, scene_gt.json and (if present) scene_gt_info.json of `scene_dir`.
 /// Throws InputError naming the file and the key path for a missing file, malformed JSON, a
-/// missing or ill-typed field, or a rotation that is not orthonormal (kRotationFileTolerance).
+/// missing or ill-typed field, or a matrix that is clearly not a rotation; near-rotations are
+/// projected and counted in `rotations_projected` (dataset/core/file_rotation.h).
 BopScene ReadBopScene(const std::filesystem::path& scene_dir);
 
 /// Writes the scene's JSON files atomically (gt_info only when it is not empty). Poses are

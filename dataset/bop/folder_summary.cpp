@@ -58,6 +58,7 @@ Json SummarizeScene(const fs::path& path) {
   summary["kind"] = "scene";
   summary["path"] = path.string();
   summary["frames"] = scene.cameras.size();
+  summary["rotations_projected"] = scene.rotations_projected;
   if (!scene.cameras.empty()) {
     summary["first_image"] = scene.cameras.begin()->first;
     summary["last_image"] = scene.cameras.rbegin()->first;
@@ -213,15 +214,24 @@ Json SummarizeResultsFile(const fs::path& path) {
   int with_pose = 0;
   double time_sum = 0.0;
   int timed = 0;
+  int projected = 0;
   std::map<std::string, int> states;
+  // bop_toolkit's average_time_per_image: each image's time (its first row's), averaged over
+  // images; unknown (-1) as soon as one row has no time.
+  std::map<std::pair<int, int>, double> image_times;
+  bool every_row_timed = !results.empty();
   for (const FrameResult& result : results) {
     scenes.insert(result.scene_id);
     objects.insert(result.obj_id);
     images.insert({result.scene_id, result.im_id});
     if (result.cam_from_obj) ++with_pose;
+    if (result.rotation_projected) ++projected;
     if (result.time_s >= 0.0) {
       time_sum += result.time_s;
       ++timed;
+      image_times.emplace(std::make_pair(result.scene_id, result.im_id), result.time_s);
+    } else {
+      every_row_timed = false;
     }
     if (!result.state.empty()) ++states[result.state];
   }
@@ -235,6 +245,10 @@ Json SummarizeResultsFile(const fs::path& path) {
   entry["objects"] = objects.size();
   entry["mean_time_ms"] = timed ? 1000.0 * time_sum / timed : -1.0;
   entry["fps"] = timed && time_sum > 0.0 ? timed / time_sum : -1.0;
+  double image_time_sum = 0.0;
+  for (const auto& [image, seconds] : image_times) image_time_sum += seconds;
+  entry["bop_average_time_per_image_s"] = every_row_timed ? image_time_sum / image_times.size() : -1.0;
+  entry["rotations_projected"] = projected;
   if (!states.empty()) entry["states"] = states;
   return entry;
 }
@@ -310,6 +324,7 @@ std::string SummaryToMarkdown(const nlohmann::ordered_json& summary) {
     text += "# Scene " + Cell(summary["path"]) + "\n\n";
     text += "| field | value |\n|---|---|\n";
     text += "| frames | " + Cell(summary["frames"]) + " |\n";
+    text += "| rotations projected | " + Cell(summary["rotations_projected"]) + " |\n";
     if (summary.contains("first_image")) {
       text += "| image ids | " + Cell(summary["first_image"]) + " to " + Cell(summary["last_image"]) + " |\n";
       text += "| image size | " + Cell(summary["image_size"][0]) + "x" + Cell(summary["image_size"][1]) + " |\n";
@@ -361,12 +376,14 @@ std::string SummaryToMarkdown(const nlohmann::ordered_json& summary) {
     }
   } else {
     text += "# Results " + Cell(summary["path"]) + "\n\n";
-    text += "| file | format | rows | with pose | scenes | images | objects | mean ms | FPS |\n";
-    text += "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    text += "| file | format | rows | with pose | scenes | images | objects | mean ms | FPS | BOP s/image | "
+            "rotations projected |\n";
+    text += "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (const auto& file : summary["files"]) {
       text += "| " + Cell(file["file"]) + " | " + Cell(file["format"]) + " | " + Cell(file["rows"]) + " | " +
               Cell(file["with_pose"]) + " | " + Cell(file["scenes"]) + " | " + Cell(file["images"]) + " | " +
-              Cell(file["objects"]) + " | " + Cell(file["mean_time_ms"]) + " | " + Cell(file["fps"]) + " |\n";
+              Cell(file["objects"]) + " | " + Cell(file["mean_time_ms"]) + " | " + Cell(file["fps"]) + " | " +
+              Cell(file["bop_average_time_per_image_s"]) + " | " + Cell(file["rotations_projected"]) + " |\n";
     }
   }
   return text;

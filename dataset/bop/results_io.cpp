@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dataset/core/atomic_file.h"
+#include "dataset/core/file_rotation.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 
@@ -52,13 +53,10 @@ int ParseInt(const std::string& text, const std::string& file, const std::string
   return static_cast<int>(value[0]);
 }
 
-Eigen::Matrix3d RotationFrom(const std::vector<double>& values, const std::string& file, const std::string& field) {
+FileRotation RotationFrom(const std::vector<double>& values, const std::string& file, const std::string& field) {
   Eigen::Matrix3d rotation;
   for (int i = 0; i < 9; ++i) rotation(i / 3, i % 3) = values[i];
-  if (!IsRotation(rotation, kResultsRotationTolerance)) {
-    throw InputError(file, field, "expected an orthonormal rotation with determinant 1 (tolerance 1e-3)");
-  }
-  return rotation;
+  return CheckFileRotation(rotation, file, field);
 }
 
 /// Calls `body(line, where)` for every non-empty line of `text`, without its line break (LF or
@@ -101,9 +99,11 @@ std::vector<FrameResult> ReadBopResultsCsv(const fs::path& path) {
     result.im_id = ParseInt(columns[1], file, where + ": im_id");
     result.obj_id = ParseInt(columns[2], file, where + ": obj_id");
     result.score = ParseNumbers(columns[3], 1, file, where + ": score")[0];
-    const Eigen::Matrix3d rotation = RotationFrom(ParseNumbers(columns[4], 9, file, where + ": R"), file, where + ": R");
+    const FileRotation rotation = RotationFrom(ParseNumbers(columns[4], 9, file, where + ": R"), file, where + ": R");
+    result.rotation_projected = rotation.projected;
     const std::vector<double> t = ParseNumbers(columns[5], 3, file, where + ": t");
-    result.cam_from_obj = Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]) / 1000.0);
+    result.file_translation_mm = Eigen::Vector3d(t[0], t[1], t[2]);
+    result.cam_from_obj = Rigid3d(rotation.rotation, *result.file_translation_mm / 1000.0);
     result.time_s = ParseNumbers(columns[6], 1, file, where + ": time")[0];
     results.push_back(result);
   });
@@ -150,9 +150,11 @@ std::vector<FrameResult> ReadResultsJsonl(const fs::path& path) {
     const bool has_translation = entry.Has("cam_t_m2c") && !document["cam_t_m2c"].is_null();
     if (has_rotation != has_translation) entry.Fail("expected both cam_R_m2c and cam_t_m2c, or neither");
     if (has_rotation) {
-      const Eigen::Matrix3d rotation = RotationFrom(entry["cam_R_m2c"].Numbers(9), file, entry["cam_R_m2c"].path());
+      const FileRotation rotation = RotationFrom(entry["cam_R_m2c"].Numbers(9), file, entry["cam_R_m2c"].path());
+      result.rotation_projected = rotation.projected;
       const std::vector<double> t = entry["cam_t_m2c"].Numbers(3);
-      result.cam_from_obj = Rigid3d(rotation, Eigen::Vector3d(t[0], t[1], t[2]) / 1000.0);
+      result.file_translation_mm = Eigen::Vector3d(t[0], t[1], t[2]);
+      result.cam_from_obj = Rigid3d(rotation.rotation, *result.file_translation_mm / 1000.0);
     }
     if (entry.Has("time_s")) result.time_s = entry["time_s"].Number();
     if (entry.Has("state")) result.state = entry["state"].String();

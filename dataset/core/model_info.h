@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "dataset/core/mesh.h"
@@ -23,6 +24,9 @@ struct ModelInfo {
   /// `obj_from_obj` transforms that map the object onto itself (the identity not listed).
   std::vector<Rigid3d> symmetries_discrete;
   std::vector<ContinuousSymmetry> symmetries_continuous;
+  /// The diameter exactly as models_info.json writes it (millimetres), set by ReadModelsInfo:
+  /// the evaluation measures in the files' millimetres, as bop_toolkit does.
+  std::optional<double> file_diameter_mm;
 };
 
 /// The largest distance between two of `points`, exactly (the value bop_toolkit's

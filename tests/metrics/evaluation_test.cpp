@@ -179,6 +179,91 @@ TEST_CASE("Evaluate: a BOP CSV and FoundationPose ob_in_cam folders give the sam
   CHECK(output.scores.mean_honesty.detected_stretches == 2);
 }
 
+// Case G (tests/data/metrics/README.md): ties decided as bop_toolkit decides them. A 36 x 48 x 80
+// mm box (d = 100 mm exactly) in nine images; the estimates of images 3..6 are the truth moved by
+// exactly 10 mm = 0.1 d. bop_toolkit measures in the files' millimetres, where every such error
+// is exactly 10, and counts e < 0.1 d strictly: 3 of 9 correct (images 0..2 exact, 7 and 8 off by
+// 50 mm). In metres the same errors round to either side of 0.1 d.
+void WriteTieBenchmark(const fs::path& bench) {
+  BenchmarkInfo info;
+  FamilyInfo family;
+  family.name = "franka";
+  family.scene_ids = {1};
+  family.obj_ids = {1};
+  info.families = {family};
+  info.objects[1] = ObjectInfo{"box", "franka"};
+  WriteBenchmarkInfo(info, bench);
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 12\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int i = 0; i < 8; ++i) {
+    ply += std::to_string(i & 1 ? 18 : -18) + " " + std::to_string(i & 2 ? 24 : -24) + " " +
+           std::to_string(i & 4 ? 40 : -40) + "\n";
+  }
+  ply += "3 0 2 1\n3 1 2 3\n3 4 5 6\n3 5 7 6\n3 0 1 4\n3 1 5 4\n3 2 6 3\n3 3 6 7\n3 0 4 2\n3 2 4 6\n3 1 3 5\n3 3 7 5\n";
+  WriteFileAtomically(ModelPath(bench / "models", 1), ply);
+  WriteFileAtomically(bench / "models" / "models_info.json",
+                      R"({"1": {"diameter": 100.0, "min_x": -18.0, "min_y": -24.0, "min_z": -40.0, )"
+                      R"("size_x": 36.0, "size_y": 48.0, "size_z": 80.0}})");
+  BopScene scene;
+  for (int im = 0; im < 9; ++im) {
+    CameraInfo camera;
+    camera.intrinsics = Intrinsics::FromK((Eigen::Matrix3d() << 500, 0, 319.5, 0, 500, 239.5, 0, 0, 1).finished(), 640, 480);
+    scene.cameras[im] = camera;
+    GtPose pose;
+    pose.obj_id = 1;
+    scene.gt[im] = {pose};
+    GtInfo gt_info;
+    gt_info.visib_fract = 1.0;
+    scene.gt_info[im] = {gt_info};
+  }
+  WriteBopSceneJson(scene, bench / "franka" / "000001");
+  SceneEpisodes episodes;
+  episodes.episodes = {{0, 1, 0, 0, 8}};
+  WriteSceneEpisodes(episodes, bench / "franka" / "000001");
+}
+
+TEST_CASE("Evaluate: an error of exactly 0.1 d in the files' millimetres is not correct, as in bop_toolkit",
+          "[evaluation][bop]") {
+  testing::TemporaryDirectory dir;
+  WriteTieBenchmark(dir.path() / "bench");
+  // Ground truth (mm) and the estimate's offset from it (mm), image by image.
+  const int truth[9][3] = {{0, 0, 500}, {-37, 21, 640}, {120, -80, 910}, {17, -3, 777},    {-61, 44, 1203},
+                           {93, 12, 655}, {-5, -71, 931}, {29, 30, 820}, {-40, 8, 702}};
+  const int offset[9][3] = {{0, 0, 0},   {0, 0, 0},  {0, 0, 0}, {10, 0, 0}, {0, -10, 0},
+                            {0, 0, 10}, {-10, 0, 0}, {50, 0, 0}, {0, 0, -50}};
+  const std::string identity = "[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]";
+  std::string gt = "{";
+  std::string csv = "scene_id,im_id,obj_id,score,R,t,time\n";
+  for (int im = 0; im < 9; ++im) {
+    gt += std::string(im ? ", " : "") + "\"" + std::to_string(im) + "\": [{\"cam_R_m2c\": " + identity +
+          ", \"cam_t_m2c\": [" + std::to_string(truth[im][0]) + ", " + std::to_string(truth[im][1]) + ", " +
+          std::to_string(truth[im][2]) + "], \"obj_id\": 1}]";
+    csv += "1," + std::to_string(im) + ",1,1.0,1 0 0 0 1 0 0 0 1," + std::to_string(truth[im][0] + offset[im][0]) + " " +
+           std::to_string(truth[im][1] + offset[im][1]) + " " + std::to_string(truth[im][2] + offset[im][2]) + ",0.01\n";
+  }
+  WriteFileAtomically(dir.path() / "bench" / "franka" / "000001" / "scene_gt.json", gt + "}");
+  WriteFileAtomically(dir.path() / "results" / "tie_lmo-test.csv", csv);
+  EvalOptions options;
+  options.bench_dir = dir.path() / "bench";
+  options.results_path = dir.path() / "results";
+  options.out_dir = dir.path() / "out";
+  const EvalOutput output = Evaluate(options);
+  CHECK(output.scores.mean.frames == 9);
+  CHECK(output.scores.mean.add_ar == Approx(100.0 * 3.0 / 9.0));
+  CHECK(output.scores.mean.adds_ar == Approx(100.0 * 3.0 / 9.0));
+  // The same poses through our JSONL (written from metres, read back as millimetres): the same.
+  const std::vector<FrameResult> results = ReadBopResultsCsv(dir.path() / "results" / "tie_lmo-test.csv");
+  WriteResultsJsonl(results, dir.path() / "tie.jsonl");
+  options.results_path = dir.path() / "tie.jsonl";
+  options.out_dir = dir.path() / "out_jsonl";
+  CHECK(Evaluate(options).scores.mean.add_ar == Approx(100.0 * 3.0 / 9.0));
+  // A tie at the absolute 0.1 m = 100 mm is not below it either (AUC term exactly 0 there).
+  const std::vector<FrameErrorRecord> records = ReadFrameErrorsCsv(output.frame_errors_path);
+  REQUIRE(records.size() == 9);
+  for (int im = 3; im <= 6; ++im) CHECK(records[im].error.add == 10.0);
+  CHECK(records[7].error.add == 50.0);
+}
+
 TEST_CASE("rrbench eval writes scores.json and reports bad results in one line with exit 2", "[evaluation]") {
   testing::TemporaryDirectory dir;
   WriteBenchmark(dir.path() / "bench");

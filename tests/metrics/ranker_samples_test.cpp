@@ -35,7 +35,7 @@ TEST_CASE("RocAuc: hand-computed values, ties, and the pairwise definition", "[r
 TEST_CASE("LabelRankerSamples labels each ranked logged hypothesis by its refined pose", "[ranker_samples]") {
   std::vector<Eigen::Vector3d> points;
   for (int i = -2; i <= 2; ++i) points.emplace_back(0.02 * i, 0.01 * i * i, 0.0);
-  const std::map<int, ObjectModel> models = {{1, ObjectModel{ModelPoints(points), 1.0}}};
+  const std::map<int, ObjectModel> models = {{1, ObjectModelFromMetres(points, 1.0)}};
   GroundTruth truth;
   truth.families = {"alpha"};
   GtEpisode episode;

@@ -16,7 +16,7 @@ ObjectModel Cube() {
       for (int z = -1; z <= 1; ++z) points.emplace_back(0.05 * x, 0.05 * y, 0.05 * z);
     }
   }
-  return ObjectModel{ModelPoints(points), 1.0};
+  return ObjectModelFromMetres(points, 1.0);
 }
 
 const Rigid3d kTruth(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 1.0));

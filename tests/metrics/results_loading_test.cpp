@@ -63,7 +63,7 @@ TEST_CASE("Missing frames count as infinite errors", "[results]") {
   const GroundTruth truth = SmallTruth();
   const MatchedResults matched = MatchResults({Result(0, 1, Pose(0.0)), Result(2, 1, Pose(0.0))}, truth, "r.csv");
   std::map<int, ObjectModel> models;
-  for (int obj_id : {1, 2}) models.emplace(obj_id, ObjectModel{ModelPoints({{0, 0, 0}, {0.1, 0, 0}}), 0.1});
+  for (int obj_id : {1, 2}) models.emplace(obj_id, ObjectModelFromMetres({{0, 0, 0}, {0.1, 0, 0}}, 0.1));
   const std::vector<FrameErrorRecord> records = ComputeFrameErrors(truth, models, matched, ErrorOptions{});
   REQUIRE(records.size() == 10);
   int with_estimate = 0;

@@ -13,7 +13,7 @@ const double kInf = std::numeric_limits<double>::infinity();
 
 struct Image {
   double visib_fract;
-  double adds;  // in diameters (d = 1 m); inf without an estimate
+  double adds;  // in diameters; inf without an estimate
   const char* state;
 };
 
@@ -25,7 +25,7 @@ std::vector<FrameErrorRecord> Episode(const std::string& family, int scene_id, c
     record.im_id = static_cast<int>(i);
     record.obj_id = scene_id;
     record.family = family;
-    record.diameter = 1.0;
+    record.diameter_mm = 1.0;  // distances below are in diameters
     record.visib_fract = images[i].visib_fract;
     record.has_estimate = std::isfinite(images[i].adds);
     record.error.adds = record.error.add = images[i].adds;

@@ -119,6 +119,19 @@ TEST_CASE("info summarises results files", "[info]") {
   CHECK(summary["files"][1]["rows"] == 3);
 }
 
+TEST_CASE("info reports projected near-rotations and BOP's average time per image (over images)", "[info][bop]") {
+  // tests/data/results/README.md: 4 rows in 3 images, 3 near-rotations.
+  const auto output = RunRrbench("info --json " + Quote(RRBENCH_TEST_DATA_DIR "/results/near_rotations_lmo-test.csv"));
+  REQUIRE(output.exit_code == 0);
+  const nlohmann::json file = nlohmann::json::parse(output.out)["files"][0];
+  CHECK(file["rows"] == 4);
+  CHECK(file["rotations_projected"] == 3);
+  CHECK(file["bop_average_time_per_image_s"].get<double>() == Approx(0.15));  // (0.25 + 0.1 + 0.1) / 3
+  CHECK(file["mean_time_ms"].get<double>() == Approx(175.0));                  // over rows
+  const auto markdown = RunRrbench("info " + Quote(RRBENCH_TEST_DATA_DIR "/results/near_rotations_lmo-test.csv"));
+  CHECK_THAT(markdown.out, Catch::Contains("rotations projected") && Catch::Contains("BOP s/image"));
+}
+
 void Overwrite(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::trunc) << text; }
 
 void RequireOneLineError(const testing::CommandOutput& output, const std::string& file, const std::string& field) {

@@ -222,19 +222,25 @@ TEST_CASE("A broken scene folder gets an error naming the file and the field", "
     CHECK_THAT(message, Catch::Contains("scene_gt.json") && Catch::Contains("0[1].cam_t_m2c") &&
                             Catch::Contains("missing"));
   }
-  SECTION("a rotation that is not orthonormal") {
+  SECTION("a matrix that is clearly not a rotation") {
     nlohmann::json gt = nlohmann::json::parse(gt_text);
-    gt["0"][0]["cam_R_m2c"][0] = gt["0"][0]["cam_R_m2c"][0].get<double>() + 0.01;
+    gt["0"][0]["cam_R_m2c"][0] = gt["0"][0]["cam_R_m2c"][0].get<double>() + 0.3;
     Overwrite(scene_dir / "scene_gt.json", gt.dump());
     const std::string message = ErrorOf([&] { ReadBopScene(scene_dir); });
     CHECK_THAT(message, Catch::Contains("scene_gt.json") && Catch::Contains("0[0].cam_R_m2c") &&
-                            Catch::Contains("orthonormal"));
+                            Catch::Contains("orthonormal") && Catch::Contains("projected"));
   }
-  SECTION("a rotation within the stated tolerance is accepted") {
+  SECTION("a near-rotation (few decimals) is projected onto the nearest rotation and counted") {
+    CHECK(ReadBopScene(scene_dir).rotations_projected == 0);
     nlohmann::json gt = nlohmann::json::parse(gt_text);
-    gt["0"][0]["cam_R_m2c"][0] = gt["0"][0]["cam_R_m2c"][0].get<double>() + 2e-5;
+    const double written = gt["0"][0]["cam_R_m2c"][0].get<double>() + 0.01;
+    gt["0"][0]["cam_R_m2c"][0] = written;
     Overwrite(scene_dir / "scene_gt.json", gt.dump());
-    CHECK_NOTHROW(ReadBopScene(scene_dir));
+    const BopScene scene = ReadBopScene(scene_dir);
+    CHECK(scene.rotations_projected == 1);
+    const Eigen::Matrix3d& rotation = scene.gt.at(0)[0].cam_from_obj.rotation;
+    CHECK(IsRotation(rotation, 1e-12));
+    CHECK(rotation(0, 0) == Approx(written).margin(0.01));
   }
   SECTION("a depth PNG of the wrong size") {
     cv::imwrite((scene_dir / "depth" / "000000.png").string(), cv::Mat(10, 10, CV_16U, cv::Scalar(1000)));

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 
+#include "dataset/core/file_rotation.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/random.h"
 #include "support/temporary_directory.h"
@@ -96,6 +97,47 @@ TEST_CASE("Both results readers skip blank lines, accept CRLF and count every li
   CHECK_THROWS_WITH(ReadResultsJsonl(jsonl_path), Catch::Contains("line 4") && Catch::Contains("JSON"));
   std::ofstream(csv_path, std::ios::trunc) << "\n1,0,5,0.9,1 0 0 0 1 0 0 0 1,10 20 500\n";
   CHECK_THROWS_WITH(ReadBopResultsCsv(csv_path), Catch::Contains("line 2") && Catch::Contains("7 columns"));
+}
+
+TEST_CASE("Near-rotations in results files are projected and flagged; clear non-rotations are rejected",
+          "[results][bop]") {
+  // tests/data/results/README.md: rows written with two or three decimals, as in bop_toolkit's
+  // LM-O test results.
+  const std::vector<FrameResult> results =
+      ReadBopResultsCsv(RRBENCH_TEST_DATA_DIR "/results/near_rotations_lmo-test.csv");
+  REQUIRE(results.size() == 4);
+  const double file_r00[4] = {0.78, -0.22, 0.413, 1.0};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(results[i].rotation_projected == (i < 3));
+    CHECK(IsRotation(results[i].cam_from_obj->rotation, 1e-12));
+    CHECK(results[i].cam_from_obj->rotation(0, 0) == Approx(file_r00[i]).margin(0.02));  // the nearest one
+  }
+  CHECK(results[3].cam_from_obj->rotation == Eigen::Matrix3d::Identity());  // kept as written
+  CHECK(RotationDeviation(results[0].cam_from_obj->rotation) < 1e-12);
+  // The same through the JSONL reader.
+  const testing::TemporaryDirectory temporary;
+  const fs::path jsonl = temporary.path() / "near.jsonl";
+  std::ofstream(jsonl) << R"({"scene_id": 2, "im_id": 3, "obj_id": 1, "score": 1, )"
+                       << R"("cam_R_m2c": [0.78, -0.48, 0.39, 0.55, 0.83, -0.07, -0.29, 0.27, 0.92], )"
+                       << R"("cam_t_m2c": [1, 2, 300]})" << "\n";
+  const std::vector<FrameResult> from_jsonl = ReadResultsJsonl(jsonl);
+  CHECK(from_jsonl.at(0).rotation_projected);
+  CHECK((from_jsonl.at(0).cam_from_obj->rotation - results[0].cam_from_obj->rotation).cwiseAbs().maxCoeff() < 1e-12);
+
+  // Beyond kRotationProjectionLimit: one line naming the line, the deviation and the determinant.
+  const fs::path bad = temporary.path() / "bad.csv";
+  std::ofstream(bad) << "scene_id,im_id,obj_id,score,R,t,time\n2,3,1,1,1 0 0 0 1 0 0 0 1,0 0 900,0.1\n"
+                     << "2,4,1,1,0.9 0 0 0 1 0 0 0 1,0 0 900,0.1\n";
+  try {
+    ReadBopResultsCsv(bad);
+    FAIL("a matrix off by 0.19 was accepted");
+  } catch (const InputError& error) {
+    CHECK_THAT(std::string(error.what()), Catch::Contains("line 3: R") && Catch::Contains("by 0.19") &&
+                                              Catch::Contains("det 0.9"));
+  }
+  // A reflection is no near-rotation, however orthonormal.
+  std::ofstream(bad, std::ios::trunc) << "2,4,1,1,-1 0 0 0 1 0 0 0 1,0 0 900,0.1\n";
+  CHECK_THROWS_AS(ReadBopResultsCsv(bad), InputError);
 }
 
 }  // namespace
