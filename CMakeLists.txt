@@ -29,8 +29,11 @@ find_package(Threads REQUIRED)
 add_library(rrbench_build_options INTERFACE)
 target_compile_options(rrbench_build_options INTERFACE -Wall -Wextra -Wpedantic)
 if(RRBENCH_SANITIZE)
-  target_compile_options(rrbench_build_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(rrbench_build_options INTERFACE -fsanitize=address,undefined)
+  # -fno-sanitize-recover: an UndefinedBehaviorSanitizer finding aborts the test that made it
+  # (by default UBSan only prints and the test passes).
+  target_compile_options(rrbench_build_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                                                         -fno-omit-frame-pointer)
+  target_link_options(rrbench_build_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 endif()
 if(RRBENCH_NATIVE)
   target_compile_options(rrbench_build_options INTERFACE -march=native)

@@ -254,6 +254,13 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
       offline_similarity_(options.statistics_rate, options.statistics_warmup),
       online_similarity_(options.statistics_rate, options.statistics_warmup) {
   options_.Check();
+  // Bad input, not a broken precondition: a foreign dataset can start an episode where nothing is
+  // visible, and `rrbench track` should say so in one line (the segmenter would throw
+  // std::invalid_argument, an "internal error").
+  if (init.visible_mask.empty() || cv::countNonZero(init.visible_mask) == 0) {
+    throw InputError("", "rrtrack: first visible mask",
+                     "some visible pixels of the object in the episode's first image (its appearance is learnt there)");
+  }
   refiner_.InitializeAppearance(init.frame, init.visible_mask);
   const Eigen::Vector3d view_in_obj = ViewDirectionInObj(init.cam_from_obj, center_in_obj_);
   segmenter_ = std::make_unique<ColorDepthSegmenter>(init.frame, init.visible_mask, view_in_obj,

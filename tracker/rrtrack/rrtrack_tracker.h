@@ -100,7 +100,8 @@ struct RRTrackOptions {
 class RRTrackTracker : public Tracker {
  public:
   /// `viewpoint_model` must have been built for `object.mesh`; `offline_bank` (optional) is the
-  /// object's offline template bank, shared between episodes (built here when null).
+  /// object's offline template bank, shared between episodes (built here when null). Throws
+  /// InputError when `init.visible_mask` has no pixel (nothing to learn the appearance from).
   RRTrackTracker(const ObjectModel& object, const TrackerInit& init, const RRTrackOptions& options,
                  std::shared_ptr<const ViewpointModel> viewpoint_model,
                  std::shared_ptr<const TemplateBank> offline_bank = nullptr);

@@ -426,7 +426,11 @@ TemplateBank TemplateBank::BuildOffline(const Mesh& mesh, const Intrinsics& intr
       if (s > 0) cv::warpAffine(depth, rotated, warp, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0.0);
       const cv::Mat& image = s > 0 ? rotated : depth;
       cv::compare(image, 0.0, mask, cv::CMP_GT);
-      bank.descriptors_.push_back(ComputeDescriptor(mask, image, camera, options));
+      Descriptor descriptor = ComputeDescriptor(mask, image, camera, options);
+      // A view that shows nothing (a flat model seen edge-on) has no descriptor to match: an
+      // empty one among the others would break TopK's dot products.
+      if (descriptor.size() == 0) continue;
+      bank.descriptors_.push_back(std::move(descriptor));
       bank.rotations_.push_back(inplane * cam_from_obj.rotation);
       bank.ages_.push_back(bank.clock_++);
     }

@@ -109,7 +109,9 @@ class TemplateBank {
   /// turned by s * 360 / offline_inplane_steps degrees about the optical axis (the image
   /// turns clockwise on screen, as x goes to y); its rotation is cam_from_obj's. Each
   /// direction is rendered once and its in-plane copies are rotated images of it, which is
-  /// exact for a pinhole camera. Single-threaded, deterministic. Throws InputError when
+  /// exact for a pinhole camera. A view in which the object covers no pixel (a flat model seen
+  /// edge-on) is left out, so the layout holds for every model that shows pixels from every
+  /// direction (any closed mesh). Single-threaded, deterministic. Throws InputError when
   /// the options fail Check or the mesh fails Mesh::Check.
   static TemplateBank BuildOffline(const Mesh& mesh, const Intrinsics& intrinsics,
                                    const TemplateBankOptions& options);
