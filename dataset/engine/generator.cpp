@@ -24,6 +24,8 @@ constexpr const char* kRecordFolder = ".rrbench_frames";
 /// bump it whenever the same scene description renders to other bytes (renderer, sensor
 /// models, image writers).
 constexpr int kRecordVersion = 2;  // 2: drones on minimum-snap trajectories
+// tests/data/generator_golden.json records the bytes of a tiny scene at this version: a change
+// of those bytes without a bump here fails generator_test ("golden digest").
 
 /// FNV-1a over everything that determines the output bytes.
 class Signature {
@@ -322,6 +324,8 @@ void SceneDescription::Check() const {
   if (first_image_id < 0) throw InputError(source, "first_image_id", "expected an id >= 0");
   sensor.Check(source + ": sensor");
 }
+
+int GeneratorRecordVersion() { return kRecordVersion; }
 
 Rigid3d InterpolatePose(const std::vector<Rigid3d>& poses, double frame_rate_hz, double t) {
   const double position = t * frame_rate_hz;

@@ -89,6 +89,12 @@ GeneratorReport GenerateScene(const SceneDescription& description,
                               const std::filesystem::path& scene_dir,
                               const GeneratorOptions& options = {});
 
+/// The version of the frame records that resuming trusts: part of every frame's signature, bumped
+/// whenever the same description renders to other bytes. tests/data/generator_golden.json keeps
+/// it beside the digest of a tiny fixed scene's bytes, and generator_test fails when the bytes
+/// change while this stays the same.
+int GeneratorRecordVersion();
+
 /// world_from_obj (or world_from_cam) at time `t` seconds for per-frame `poses` at
 /// `frame_rate_hz`: linear in translation, spherical-linear in rotation between the two
 /// nearest frames, held constant before the first and after the last.

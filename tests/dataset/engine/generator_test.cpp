@@ -1,7 +1,10 @@
 #include "dataset/engine/generator.h"
 
 #include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "dataset/core/atomic_file.h"
 #include "dataset/core/input_error.h"
@@ -74,6 +77,53 @@ TEST_CASE("The same description and seed give the same bytes", "[generator]") {
   const auto bytes_c = FolderBytes(c.path());
   CHECK(bytes_c.at("depth/000001.png") != bytes_a.at("depth/000001.png"));
   CHECK(bytes_c.at("scene_gt.json") == bytes_a.at("scene_gt.json"));
+}
+
+// FNV-1a over the names and bytes of every written file but the frame records (which carry the
+// signature, and with it the record version): the rendered bytes only.
+std::string RenderedDigest(const fs::path& folder) {
+  uint64_t hash = 0xCBF29CE484222325ULL;
+  auto add = [&hash](const std::string& text) {
+    for (const char c : text) hash = (hash ^ static_cast<uint8_t>(c)) * 0x100000001B3ULL;
+  };
+  for (const auto& [name, bytes] : FolderBytes(folder)) {
+    if (name.rfind(".rrbench_frames", 0) == 0) continue;
+    add(name);
+    add(bytes);
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+TEST_CASE("Golden digest: the tiny scene's bytes change only with the record version", "[generator][golden]") {
+  // Resuming trusts frame records of the same signature, and the signature holds the record
+  // version, not the renderer: rendered bytes that change without a version bump would let a
+  // resumed run mix old and new frames. tests/data/generator_golden.json keeps the digest of
+  // SmallScene(2) beside the version it was rendered at. RRBENCH_UPDATE_FIXTURES=1 records a new
+  // digest, but only together with a new version.
+  testing::TemporaryDirectory dir;
+  GenerateScene(SmallScene(2), dir.path());
+  const std::string digest = RenderedDigest(dir.path());
+  const fs::path golden_path = RRBENCH_TEST_DATA_DIR "/generator_golden.json";
+  nlohmann::json golden = nlohmann::json::parse(ReadFileToString(golden_path));
+  const int recorded_version = golden.at("record_version").get<int>();
+  const std::string recorded_digest = golden.at("digest").get<std::string>();
+  if (std::getenv("RRBENCH_UPDATE_FIXTURES") != nullptr && recorded_version != GeneratorRecordVersion()) {
+    golden["record_version"] = GeneratorRecordVersion();
+    golden["digest"] = digest;
+    WriteFileAtomically(golden_path, golden.dump(2) + "\n");
+    return;
+  }
+  INFO("rendered digest " << digest << " at record version " << GeneratorRecordVersion());
+  if (recorded_version == GeneratorRecordVersion()) {
+    INFO("the rendered bytes changed: bump kRecordVersion (dataset/engine/generator.cpp), then run this "
+         "test with RRBENCH_UPDATE_FIXTURES=1");
+    CHECK(digest == recorded_digest);
+  } else {
+    INFO("kRecordVersion changed: run this test with RRBENCH_UPDATE_FIXTURES=1 to record its digest");
+    CHECK(recorded_version == GeneratorRecordVersion());
+  }
 }
 
 TEST_CASE("An interrupted run, resumed, equals an uninterrupted one", "[generator]") {
