@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "dataset/core/atomic_file.h"
 #include "metrics/evaluation.h"
 #include "metrics/tables.h"
 #include "tools/command.h"
@@ -65,6 +66,7 @@ void AddEvalCommand(CLI::App& app, Action& run) {
       eval.bench_dir = options->bench;
       eval.results_path = options->results;
       eval.out_dir = options->out;
+      EnsureWritableFolder(eval.out_dir);
       eval.scores.auc_method = metrics::ParseAucMethod(options->auc, "--auc");
       eval.use_cache = !options->no_cache;
       const metrics::EvalOutput output = metrics::Evaluate(eval);

@@ -5,6 +5,7 @@
 #include <optional>
 #include <thread>
 
+#include "dataset/core/atomic_file.h"
 #include "dataset/generator/benchmark_generator.h"
 #include "tools/command.h"
 #include "tools/progress_bar.h"
@@ -49,6 +50,7 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
         bar.Update(progress.frames_done, progress.frames_total,
                    std::to_string(progress.videos_done) + "/" + std::to_string(progress.videos_total) + " videos");
       };
+      EnsureWritableFolder(options->out);
       const auto start = std::chrono::steady_clock::now();
       const BenchmarkInfo info = GenerateBenchmark(preset, options->out, generate);
       bar.Finish();

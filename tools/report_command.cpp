@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "dataset/core/atomic_file.h"
 #include "metrics/report.h"
 #include "tools/command.h"
 
@@ -45,6 +46,7 @@ void AddReportCommand(CLI::App& app, Action& run) {
       metrics::ReportOptions report;
       for (const std::string& file : options->scores) report.scores_files.emplace_back(file);
       report.out_dir = options->out;
+      EnsureWritableFolder(report.out_dir);
       report.formats.clear();
       std::stringstream formats(options->formats);
       for (std::string format; std::getline(formats, format, ',');) report.formats.insert(format);

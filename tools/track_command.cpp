@@ -12,6 +12,7 @@
 #include <thread>
 #include <tuple>
 
+#include "dataset/core/atomic_file.h"
 #include "dataset/bop/benchmark_info.h"
 #include "dataset/bop/bop_models.h"
 #include "dataset/bop/bop_scene.h"
@@ -131,6 +132,7 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
     }
   }
   const std::filesystem::path out = options.out;
+  EnsureWritableFolder(out);  // before any work: a location that cannot be written is one line
   const std::filesystem::path cache = options.cache.empty() ? out / "viewpoint_models" : std::filesystem::path(options.cache);
   const TrackerFactory factory(config, source, cache);
 

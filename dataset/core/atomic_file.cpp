@@ -52,6 +52,25 @@ void WriteImageAtomically(const std::filesystem::path& path, const cv::Mat& imag
   WriteFileAtomically(path, std::string(buffer.begin(), buffer.end()));
 }
 
+void EnsureWritableFolder(const std::filesystem::path& folder) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error || !std::filesystem::is_directory(folder)) {
+    throw InputError(folder.string(), "", "a folder that can be created and written (" +
+                                              (error ? error.message() : std::string("not a folder")) + ")");
+  }
+  const std::filesystem::path probe = TemporarySiblingPath(folder / "write_probe");
+  bool written = false;
+  {
+    std::ofstream stream(probe, std::ios::binary | std::ios::trunc);
+    stream << "probe";
+    stream.close();
+    written = static_cast<bool>(stream);
+  }
+  std::filesystem::remove(probe, error);
+  if (!written) throw InputError(folder.string(), "", "a folder that can be written (read-only or full?)");
+}
+
 std::string ReadFileToString(const std::filesystem::path& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw InputError(path.string(), "", "cannot open the file (missing or unreadable)");

@@ -18,6 +18,12 @@ void WriteImageAtomically(const std::filesystem::path& path, const cv::Mat& imag
 /// The whole content of a file; throws InputError naming the path when it cannot be read.
 std::string ReadFileToString(const std::filesystem::path& path);
 
+/// Creates `folder` (and its parents) when missing and checks that a file can be written in it
+/// (a probe file, removed at once), so that a command fails before any work with one line:
+/// throws InputError(`folder`, "", "a folder that can be created and written ...") otherwise
+/// (a read-only or full file system, a regular file in the way).
+void EnsureWritableFolder(const std::filesystem::path& folder);
+
 /// A temporary sibling name for `path` that is unique within this process
 /// (`.<name>.tmp.<pid>.<n>`), for writers that build a file or folder before renaming it.
 std::filesystem::path TemporarySiblingPath(const std::filesystem::path& path);
