@@ -136,6 +136,8 @@ std::vector<FrameResult> ReadResultsJsonl(const fs::path& path) {
       document = nlohmann::json::parse(line);
     } catch (const nlohmann::json::parse_error& error) {
       throw InputError(file, where, "expected one JSON object (parse error at byte " + std::to_string(error.byte) + ")");
+    } catch (const nlohmann::json::exception& error) {  // found by fuzzing: a number like 7e777
+      throw InputError(file, where, std::string("expected one JSON object (") + error.what() + ")");
     }
     const JsonReader entry(document, file, where);
     entry.RejectUnknownKeys({"scene_id", "im_id", "obj_id", "episode_id", "score", "cam_R_m2c", "cam_t_m2c",

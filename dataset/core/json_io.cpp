@@ -16,6 +16,8 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   } catch (const nlohmann::json::parse_error& error) {
     throw InputError(path.string(), "",
                      "expected valid JSON (parse error at byte " + std::to_string(error.byte) + ")");
+  } catch (const nlohmann::json::exception& error) {  // e.g. out_of_range: a number like 1e999
+    throw InputError(path.string(), "", std::string("expected valid JSON (") + error.what() + ")");
   }
 }
 

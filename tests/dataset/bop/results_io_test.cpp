@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "dataset/core/file_rotation.h"
+#include "dataset/core/json_io.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/random.h"
 #include "support/temporary_directory.h"
@@ -138,6 +139,17 @@ TEST_CASE("Near-rotations in results files are projected and flagged; clear non-
   // A reflection is no near-rotation, however orthonormal.
   std::ofstream(bad, std::ios::trunc) << "2,4,1,1,-1 0 0 0 1 0 0 0 1,0 0 900,0.1\n";
   CHECK_THROWS_AS(ReadBopResultsCsv(bad), InputError);
+}
+
+TEST_CASE("A JSONL line with a number out of range is an InputError (found by fuzzing)", "[results][fuzz]") {
+  const testing::TemporaryDirectory temporary;
+  const fs::path path = temporary.path() / "crash.jsonl";
+  std::ofstream(path) << "777777777e777epp\"}\n";  // rrbench_fuzz_results_jsonl, docs/fuzzing.md
+  CHECK_THROWS_AS(ReadResultsJsonl(path), InputError);
+  std::ofstream(path, std::ios::trunc) << "{\"scene_id\": 1e999}\n";
+  CHECK_THROWS_AS(ReadResultsJsonl(path), InputError);
+  std::ofstream(temporary.path() / "crash.json") << "[1e999]";
+  CHECK_THROWS_AS(ReadJsonFile(temporary.path() / "crash.json"), InputError);
 }
 
 }  // namespace
