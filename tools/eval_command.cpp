@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "dataset/core/atomic_file.h"
 #include "metrics/evaluation.h"
 #include "metrics/tables.h"
 #include "tools/command.h"
@@ -65,6 +66,7 @@ void AddEvalCommand(CLI::App& app, Action& run) {
       eval.bench_dir = options->bench;
       eval.results_path = options->results;
       eval.out_dir = options->out;
+      EnsureWritableFolder(eval.out_dir);
       eval.scores.auc_method = metrics::ParseAucMethod(options->auc, "--auc");
       eval.use_cache = !options->no_cache;
       const metrics::EvalOutput output = metrics::Evaluate(eval);
@@ -78,6 +80,9 @@ void AddEvalCommand(CLI::App& app, Action& run) {
                 << metrics::ToMarkdown(metrics::RecoveryFunnelTable(output.scores.method, output.funnel,
                                                                     output.scores.families))
                 << '\n'
+                << "rotations projected onto the nearest rotation: "
+                << output.scores_json["diagnostics"]["results_rotations_projected"].get<int>() << " of the results, "
+                << output.scores_json["diagnostics"]["gt_rotations_projected"].get<int>() << " of the ground truth\n"
                 << "frame errors " << (output.cache_hit ? "reused from " : "written to ")
                 << output.frame_errors_path.string() << "\nscores written to " << output.scores_path.string()
                 << '\n';
