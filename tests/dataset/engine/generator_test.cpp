@@ -108,21 +108,29 @@ TEST_CASE("Golden digest: the tiny scene's bytes change only with the record ver
   const fs::path golden_path = RRBENCH_TEST_DATA_DIR "/generator_golden.json";
   nlohmann::json golden = nlohmann::json::parse(ReadFileToString(golden_path));
   const int recorded_version = golden.at("record_version").get<int>();
-  const std::string recorded_digest = golden.at("digest").get<std::string>();
-  if (std::getenv("RRBENCH_UPDATE_FIXTURES") != nullptr && recorded_version != GeneratorRecordVersion()) {
+  // Embree picks its kernels by the CPU's vector width, and its last float bits may differ between
+  // them, so a digest is kept per kind of CPU; one without a recorded digest is only reported.
+  const std::string cpu = __builtin_cpu_supports("avx512f") ? "avx512" : __builtin_cpu_supports("avx2") ? "avx2" : "sse";
+  const nlohmann::json& digests = golden.at("digests");
+  if (std::getenv("RRBENCH_UPDATE_FIXTURES") != nullptr &&
+      (recorded_version != GeneratorRecordVersion() || !digests.contains(cpu))) {
+    if (recorded_version != GeneratorRecordVersion()) golden["digests"] = nlohmann::json::object();
     golden["record_version"] = GeneratorRecordVersion();
-    golden["digest"] = digest;
+    golden["digests"][cpu] = digest;
     WriteFileAtomically(golden_path, golden.dump(2) + "\n");
     return;
   }
-  INFO("rendered digest " << digest << " at record version " << GeneratorRecordVersion());
-  if (recorded_version == GeneratorRecordVersion()) {
-    INFO("the rendered bytes changed: bump kRecordVersion (dataset/engine/generator.cpp), then run this "
-         "test with RRBENCH_UPDATE_FIXTURES=1");
-    CHECK(digest == recorded_digest);
-  } else {
+  INFO("rendered digest " << digest << " on " << cpu << " at record version " << GeneratorRecordVersion());
+  if (recorded_version != GeneratorRecordVersion()) {
     INFO("kRecordVersion changed: run this test with RRBENCH_UPDATE_FIXTURES=1 to record its digest");
     CHECK(recorded_version == GeneratorRecordVersion());
+  } else if (!digests.contains(cpu)) {
+    WARN("no golden digest recorded for a " << cpu << " CPU: run this test with RRBENCH_UPDATE_FIXTURES=1 to add "
+         << digest);
+  } else {
+    INFO("the rendered bytes changed: bump kRecordVersion (dataset/engine/generator.cpp), then run this "
+         "test with RRBENCH_UPDATE_FIXTURES=1");
+    CHECK(digest == digests.at(cpu).get<std::string>());
   }
 }
 
