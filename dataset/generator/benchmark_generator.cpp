@@ -140,14 +140,26 @@ void RenderVideos(const std::vector<PlannedVideo>& videos, const GenerateOptions
 
   const int jobs = std::max(1, std::min(options.jobs, static_cast<int>(videos.size())));
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  // Longest first (each video's bytes do not depend on the order): with the mini preset's three
+  // videos on two jobs, taking them in scene order left the drone to start last.
+  std::vector<size_t> order(videos.size());
+  std::vector<double> cost(videos.size());
+  for (size_t i = 0; i < videos.size(); ++i) {
+    const SceneDescription& description = videos[i].build.description;
+    const RgbParameters& rgb = description.sensor.rgb;
+    const int passes = 1 + (rgb.exposure_s > 0.0 && rgb.motion_blur_samples > 1 ? rgb.motion_blur_samples - 1 : 0);
+    order[i] = i;
+    cost[i] = static_cast<double>(description.frame_count()) * passes * (1.0 + 0.25 * description.objects.size());
+  }
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
   std::atomic<size_t> next{0};
   std::vector<std::exception_ptr> failures(jobs);
   std::vector<std::thread> workers;
   for (int job = 0; job < jobs; ++job) {
     workers.emplace_back([&, job] {
       try {
-        for (size_t index = next++; index < videos.size(); index = next++) {
-          const PlannedVideo& video = videos[index];
+        for (size_t slot = next++; slot < videos.size(); slot = next++) {
+          const PlannedVideo& video = videos[order[slot]];
           GeneratorOptions generator;
           generator.render_threads = std::max(1, static_cast<int>(hardware) / jobs);
           generator.on_frame = [&] { report(false); };
