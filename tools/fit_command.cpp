@@ -67,7 +67,6 @@ void AddFitCommand(CLI::App& app, Action& run) {
       "against the ground truth, fits cv::ml::LogisticRegression to the ranker's cues, writes the\n"
       "weights as ranker options to OUT and prints the ROC AUC of the fitted and of the base weights:\n"
       "on all samples, and two-fold across scenes (fit on odd scene ids, score even ones, and back).\n"
-      "Example:\n"
       "With --evaluate FILE nothing is fitted or written: FILE's weights and the base weights are\n"
       "scored on these results (a ranker fitted on the dev preset, judged on the full preset).\n"
       "Examples:\n"
@@ -89,18 +88,23 @@ void AddFitCommand(CLI::App& app, Action& run) {
           metrics::LabelRankerSamples(truth, models, matched, options->threshold, options->results);
       RankerOptions base;
       if (!options->base.empty()) base = RankerOptions::FromJson(ReadJsonFile(options->base), options->base);
+      Fold all, folds[2];
+      for (const metrics::RankerSample& sample : samples) {
+        for (Fold* fold : {&all, &folds[sample.scene_id % 2]}) {
+          fold->features.push_back(sample.features);
+          fold->correct.push_back(sample.correct);
+          fold->logged.push_back(sample.logged_score);
+        }
+      }
+      const auto auc = [](const Fold& fold, const RankerOptions& ranker) {
+        std::vector<double> scores;
+        for (const auto& features : fold.features) scores.push_back(RankerScore(ranker, features));
+        return metrics::RocAuc(scores, fold.correct);
+      };
+      size_t positives = 0;
+      for (bool label : all.correct) positives += label;
       if (!options->evaluate.empty()) {
         const RankerOptions judged = RankerOptions::FromJson(ReadJsonFile(options->evaluate), options->evaluate);
-        std::vector<double> judged_scores, base_scores, logged;
-        std::vector<bool> labels;
-        for (const metrics::RankerSample& sample : samples) {
-          judged_scores.push_back(RankerScore(judged, sample.features));
-          base_scores.push_back(RankerScore(base, sample.features));
-          logged.push_back(sample.logged_score);
-          labels.push_back(sample.correct);
-        }
-        size_t positives = 0;
-        for (bool label : labels) positives += label;
         const nlohmann::ordered_json report = {
             {"bench", options->bench},
             {"results", options->results},
@@ -111,27 +115,13 @@ void AddFitCommand(CLI::App& app, Action& run) {
             {"evaluated_weights", Weights(judged)},
             {"base", Weights(base)},
             {"roc_auc_all",
-             {{"evaluated", metrics::RocAuc(judged_scores, labels)},
-              {"base", metrics::RocAuc(base_scores, labels)},
-              {"logged_score", metrics::RocAuc(logged, labels)}}}};
+             {{"evaluated", auc(all, judged)},
+              {"base", auc(all, base)},
+              {"logged_score", metrics::RocAuc(all.logged, all.correct)}}}};
         std::cout << report.dump(2) << '\n';
         return 0;
       }
-
-      Fold all, folds[2];
-      for (const metrics::RankerSample& sample : samples) {
-        for (Fold* fold : {&all, &folds[sample.scene_id % 2]}) {
-          fold->features.push_back(sample.features);
-          fold->correct.push_back(sample.correct);
-          fold->logged.push_back(sample.logged_score);
-        }
-      }
       const RankerOptions fitted = FitRanker(all.features, all.correct, base, options->fit);
-      const auto auc = [](const Fold& fold, const RankerOptions& ranker) {
-        std::vector<double> scores;
-        for (const auto& features : fold.features) scores.push_back(RankerScore(ranker, features));
-        return metrics::RocAuc(scores, fold.correct);
-      };
       // Two folds by scene: each fold scored by the weights fitted on the other.
       std::vector<double> cross_scores, cross_base;
       std::vector<bool> cross_labels;
@@ -152,8 +142,6 @@ void AddFitCommand(CLI::App& app, Action& run) {
           cross_labels.push_back(test.correct[i]);
         }
       }
-      size_t positives = 0;
-      for (bool label : all.correct) positives += label;
       nlohmann::ordered_json report = {
           {"bench", options->bench},
           {"results", options->results},
