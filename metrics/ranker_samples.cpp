@@ -76,6 +76,12 @@ std::vector<RankerSample> LabelRankerSamples(const GroundTruth& truth, const std
                            Number(features, "silhouette", "features", source, result),
                            Number(features, "color", "features", source, result)};
         sample.logged_score = Number(hypothesis, "score", "hypotheses", source, result);
+        if (hypothesis.contains("P")) sample.precision = Number(hypothesis, "P", "hypotheses", source, result);
+        if (hypothesis.contains("S")) sample.support = Number(hypothesis, "S", "hypotheses", source, result);
+        if (hypothesis.contains("source") && hypothesis.at("source").is_string()) {
+          sample.source = hypothesis.at("source").get<std::string>();
+        }
+        sample.accepted = hypothesis.value("accepted", false) == true;
         const std::optional<Rigid3d> refined = ParseLoggedPose(hypothesis.value("refined", nlohmann::json()));
         if (!refined) Bad(source, result, "hypotheses.refined", "6 finite numbers");
         sample.correct = AddSBelow(model->second.points, frame.cam_from_obj, *refined,

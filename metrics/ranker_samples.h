@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -22,6 +23,12 @@ struct RankerSample {
   std::array<double, 4> features = {0, 0, 0, 0};
   double logged_score = 0.0;  ///< the score the tracker's ranker gave it
   bool correct = false;       ///< refined pose with ADD-S < threshold_fraction * diameter
+  /// The mask agreement logged with it (P, S; NaN when the log has none), where it came from
+  /// ("detect", "depth", "offline", ...) and whether the tracker accepted it.
+  double precision = std::numeric_limits<double>::quiet_NaN();
+  double support = std::numeric_limits<double>::quiet_NaN();
+  std::string source;
+  bool accepted = false;
 };
 
 /// The objects of the episodes whose results hold recovery logs (the models to load).

@@ -1,5 +1,7 @@
 // rrbench fit ranker: the Ranker's weights fitted to a tracker's logged recovery hypotheses.
+#include <cmath>
 #include <iostream>
+#include <sstream>
 #include <memory>
 
 #include "dataset/core/atomic_file.h"
@@ -30,11 +32,33 @@ nlohmann::ordered_json Weights(const RankerOptions& options) {
           {"weight_color", options.weight_color}};
 }
 
+std::string CsvNumber(double value) {
+  if (std::isnan(value)) return "";
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+/// The labelled hypotheses as CSV, one row each, in LabelRankerSamples' order.
+void WriteSamples(const std::string& path, const std::vector<metrics::RankerSample>& samples) {
+  std::ostringstream csv;
+  csv << "scene_id,episode_id,im_id,source,P,S,depth_inliers,free_space,silhouette,color,logged_score,accepted,correct\n";
+  for (const metrics::RankerSample& sample : samples) {
+    csv << sample.scene_id << ',' << sample.episode_id << ',' << sample.im_id << ',' << sample.source << ','
+        << CsvNumber(sample.precision) << ',' << CsvNumber(sample.support);
+    for (double feature : sample.features) csv << ',' << CsvNumber(feature);
+    csv << ',' << CsvNumber(sample.logged_score) << ',' << (sample.accepted ? 1 : 0) << ',' << (sample.correct ? 1 : 0)
+        << '\n';
+  }
+  WriteFileAtomically(path, csv.str());
+}
+
 }  // namespace
 
 void AddFitCommand(CLI::App& app, Action& run) {
   struct Options {
-    std::string bench, results, out, base, evaluate;
+    std::string bench, results, out, base, evaluate, samples;
     double threshold = 0.1;
     int max_model_points = 2000;
     RankerFitOptions fit;
@@ -56,6 +80,9 @@ void AddFitCommand(CLI::App& app, Action& run) {
   out->excludes(evaluate);
   command->add_option("--base", options->base, "ranker options JSON to compare with and whose other fields a fit keeps "
                                                "(default: the tracker's defaults)");
+  command->add_option("--samples", options->samples,
+                      "also write every labelled hypothesis as CSV (scene, episode, image, source, P, S, cues, "
+                      "logged score, accepted, correct)");
   command->add_option("--threshold", options->threshold, "a hypothesis is correct: ADD-S < this * diameter")
       ->capture_default_str();
   command->add_option("--max-model-points", options->max_model_points, "model points for ADD-S")->capture_default_str();
@@ -69,6 +96,7 @@ void AddFitCommand(CLI::App& app, Action& run) {
       "on all samples, and two-fold across scenes (fit on odd scene ids, score even ones, and back).\n"
       "With --evaluate FILE nothing is fitted or written: FILE's weights and the base weights are\n"
       "scored on these results (a ranker fitted on the dev preset, judged on the full preset).\n"
+      "--samples FILE writes the labelled hypotheses (for choosing acceptance rules on dev).\n"
       "Examples:\n"
       "  rrbench fit ranker --bench out/dev --results out/track_dev/rrtrack --out ranker_fitted.json\n"
       "  rrbench fit ranker --bench out/full --results out/track_full/rrtrack --evaluate ranker_fitted.json");
@@ -86,6 +114,7 @@ void AddFitCommand(CLI::App& app, Action& run) {
           std::filesystem::path(options->bench) / "models", metrics::RankerSampleObjects(truth, matched), points);
       const std::vector<metrics::RankerSample> samples =
           metrics::LabelRankerSamples(truth, models, matched, options->threshold, options->results);
+      if (!options->samples.empty()) WriteSamples(options->samples, samples);
       RankerOptions base;
       if (!options->base.empty()) base = RankerOptions::FromJson(ReadJsonFile(options->base), options->base);
       Fold all, folds[2];

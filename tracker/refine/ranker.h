@@ -16,11 +16,15 @@ namespace rrbench {
 struct RankerOptions {
   double inlier_fraction_of_diameter = 0.1;  ///< |D_obs - D_r| below this * diameter is an inlier
   double occlusion_delta = 0.015;  ///< observed nearer than rendered by this: occluded (VSD delta)
-  double bias = -4.0;
-  double weight_inliers = 3.0;
-  double weight_free_space = -4.0;
-  double weight_silhouette = 3.0;
-  double weight_color = 1.0;
+  /// The logistic weights fitted on the dev preset's logged recovery hypotheses (`rrbench fit
+  /// ranker`, 2026-12-16; ROC AUC 0.927 on dev, 0.934 on full, against 0.782 / 0.784 for the
+  /// hand-set -4, 3, -4, 3, 1 kept in configs/rrtrack_hand_ranker.json). The score estimates the
+  /// probability that a hypothesis is within 0.1 d ADD-S; RRTrack's acceptance bounds it.
+  double bias = -7.436724662780762;
+  double weight_inliers = 2.6659958362579346;
+  double weight_free_space = 1.1709527969360352;
+  double weight_silhouette = 2.83817195892334;
+  double weight_color = 6.314194679260254;
   void Check(const std::string& source = "ranker") const;
   nlohmann::json ToJson() const;
   static RankerOptions FromJson(const nlohmann::json& json, const std::string& source);

@@ -80,6 +80,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   segmenter.Check(source + ": segmenter");
   template_bank.Check(source + ": template_bank");
   detector.Check(source + ": detector");
+  depth_proposals.Check(source + ": depth_proposals");
   if (ungated_write_interval < 1) throw InputError(source, "ungated_write_interval", "expected >= 1");
   if (!(statistics_rate > 0.0 && statistics_rate <= 1.0)) {
     throw InputError(source, "statistics_rate", "expected a number in (0, 1]");
@@ -118,11 +119,15 @@ void RRTrackOptions::Check(const std::string& source) const {
   if (!(accept_min_depth_inliers >= 0.0 && accept_min_depth_inliers <= 1.0)) {
     throw InputError(source, "accept_min_depth_inliers", "expected a number in [0, 1]");
   }
+  if (!(accept_min_score >= 0.0 && accept_min_score < 1.0)) {
+    throw InputError(source, "accept_min_score", "expected a number in [0, 1)");
+  }
   if (!(max_recovery_shift_diameters > 0.0)) {
     throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
   }
   if (log_recovery_hypotheses < 0) throw InputError(source, "log_recovery_hypotheses", "expected >= 0");
   if (detect_hypotheses < 1) throw InputError(source, "detect_hypotheses", "expected >= 1");
+  if (depth_proposal_regions < 1) throw InputError(source, "depth_proposal_regions", "expected >= 1");
   if (detect_fallback_interval < 1) throw InputError(source, "detect_fallback_interval", "expected >= 1");
   if (!(detect_region_sizes > 0.0)) throw InputError(source, "detect_region_sizes", "expected > 0");
   if (!(detect_budget_px >= 1000.0)) throw InputError(source, "detect_budget_px", "expected >= 1000");
@@ -147,6 +152,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"segmenter", segmenter.ToJson()},
           {"template_bank", template_bank.ToJson()},
           {"detector", detector.ToJson()},
+          {"depth_proposals", depth_proposals.ToJson()},
           {"use_recovery", use_recovery},
           {"use_memory_gates", use_memory_gates},
           {"ungated_write_interval", ungated_write_interval},
@@ -181,9 +187,12 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"local_hypothesis", local_hypothesis},
           {"refinement_tolerance", refinement_tolerance},
           {"accept_min_depth_inliers", accept_min_depth_inliers},
+          {"accept_min_score", accept_min_score},
           {"log_recovery_hypotheses", log_recovery_hypotheses},
           {"use_detector", use_detector},
           {"detect_hypotheses", detect_hypotheses},
+          {"use_depth_proposals", use_depth_proposals},
+          {"depth_proposal_regions", depth_proposal_regions},
           {"detect_region_sizes", detect_region_sizes},
           {"detect_retrieval", detect_retrieval},
           {"detect_fallback_interval", detect_fallback_interval},
@@ -220,6 +229,9 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
     options.template_bank = TemplateBankOptions::FromJson(part("template_bank"), where("template_bank"));
   }
   if (reader.Has("detector")) options.detector = LineModDetectorOptions::FromJson(part("detector"), where("detector"));
+  if (reader.Has("depth_proposals")) {
+    options.depth_proposals = DepthProposalOptions::FromJson(part("depth_proposals"), where("depth_proposals"));
+  }
   auto rule = [&](const char* key, ThresholdRule& value) {
     if (reader.Has(key)) value = ThresholdRule::FromJson(part(key), where(key), value);
   };
@@ -257,9 +269,12 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("local_hypothesis", options.local_hypothesis);
   reader.Read("refinement_tolerance", options.refinement_tolerance);
   reader.Read("accept_min_depth_inliers", options.accept_min_depth_inliers);
+  reader.Read("accept_min_score", options.accept_min_score);
   reader.Read("log_recovery_hypotheses", options.log_recovery_hypotheses);
   reader.Read("use_detector", options.use_detector);
   reader.Read("detect_hypotheses", options.detect_hypotheses);
+  reader.Read("use_depth_proposals", options.use_depth_proposals);
+  reader.Read("depth_proposal_regions", options.depth_proposal_regions);
   reader.Read("detect_region_sizes", options.detect_region_sizes);
   reader.Read("detect_retrieval", options.detect_retrieval);
   reader.Read("detect_fallback_interval", options.detect_fallback_interval);
@@ -754,7 +769,7 @@ int RRTrackTracker::Accept(const RecoveryAttempt& attempt, double tau_track, dou
     const RankScore& rank = candidate.rank;
     const bool depth_agrees = rank.compared_pixels == 0 || rank.depth_inliers >= options_.accept_min_depth_inliers;
     if (agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
-        (accepted < 0 || rank.score > attempt.hypotheses[accepted].rank.score)) {
+        rank.score >= options_.accept_min_score && (accepted < 0 || rank.score > attempt.hypotheses[accepted].rank.score)) {
       accepted = static_cast<int>(i);
     }
   }
@@ -847,6 +862,112 @@ double SurfaceDepthNear(const cv::Mat& depth, const cv::Rect2d& box, double gues
 
 }  // namespace
 
+int RRTrackTracker::ConsiderDetection(const Frame& frame, const Detection& detection, int region_index,
+                                     RecoveryAttempt& attempt, TrackResult& result) {
+  const Intrinsics& k = frame.intrinsics;
+  const DetectorView& view = detector_views_[detection.view];
+  // The view's pose moved to the box: its origin where the view's sat relative to its box,
+  // its depth from the surface measured there (or, without one, from the scale).
+  const Eigen::Vector2d box_centre(detection.box.x + 0.5 * (detection.box.width - 1.0),
+                                   detection.box.y + 0.5 * (detection.box.height - 1.0));
+  const Eigen::Vector2d origin_px = box_centre + view.origin_offset * std::sqrt(detection.box.area());
+  double depth = view.origin_depth / detection.scale;
+  const double offset = std::isnan(view.depth_offset) ? 0.5 * bounding_radius_ : view.depth_offset;
+  const double surface = SurfaceDepthNear(frame.depth, detection.box, depth - offset);
+  if (surface > 0.0) depth = surface + offset;
+  if (!(depth > 0.0)) return -1;
+  const Eigen::Matrix3d rotation = ViewpointCompensation(k, origin_px) * view.centred_rotation;
+  return ConsiderAt(frame, Rigid3d(rotation, k.BackProject(origin_px, depth)), region_index, "detect",
+                    detection.score, attempt, result);
+}
+
+int RRTrackTracker::ConsiderAt(const Frame& frame, const Rigid3d& initial, int region_index, const char* source,
+                              double similarity, RecoveryAttempt& attempt, TrackResult& result) {
+  TimingClock::time_point start = TimingClock::now();
+  const MaskRender render = mask_renderer_.Render(initial, frame.intrinsics);
+  Charge(result.module_ms, "mask_render", start);
+  if (render.empty()) return -1;
+  start = TimingClock::now();
+  attempt.masks.push_back(segmenter_->Propagate(frame, render, ViewDirectionInObj(initial, center_in_obj_),
+                                                2.0 * options_.min_search_margin_px));
+  Charge(result.module_ms, "segment", start);
+  const Segmentation& mask = attempt.masks.back();
+  attempt.regions[region_index].area = mask.area;
+  if (mask.area < options_.lost_min_area_px) return -1;
+  Consider(frame, initial, mask, region_index, source, similarity, attempt, result);
+  return static_cast<int>(attempt.masks.size()) - 1;
+}
+
+void RRTrackTracker::TryRetrievalOnMask(const Frame& frame, int mask_index, int region_index,
+                                        RecoveryAttempt& attempt, TrackResult& result) {
+  const TimingClock::time_point start = TimingClock::now();
+  const Segmentation& mask = attempt.masks[mask_index];
+  Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, frame.intrinsics, options_.template_bank);
+  Charge(result.module_ms, "descriptor", start);
+  if (descriptor.size() > 0) {
+    const CandidateRegion candidate{&mask, std::move(descriptor), -2.0, region_index};
+    TryRetrievalHypotheses(frame, candidate, attempt, result, false);
+  }
+}
+
+// Depth proposals: object-sized surfaces of the depth image, each searched by the detector
+// (when it has views) and given the pose of the newest verified view moved onto it; the best
+// proposal's mask also gets the dual-bank retrieval. They find the target wherever the sensor
+// sees it, however far it moved while hidden.
+void RRTrackTracker::TryDepthProposals(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
+  const Intrinsics& k = frame.intrinsics;
+  TimingClock::time_point start = TimingClock::now();
+  const std::vector<DepthProposal> proposals = ProposeFromDepth(frame.depth, k, diameter_, options_.depth_proposals);
+  Charge(result.module_ms, "depth_proposals", start);
+  result.signals["depth_proposals"] = proposals.size();
+  const int first_region = static_cast<int>(attempt.regions.size());
+  for (size_t i = 0; i < proposals.size(); ++i) {
+    RecoveryAttempt::Region logged;
+    logged.box = proposals[i].box;
+    logged.area = proposals[i].pixels;
+    logged.source = "depth";
+    logged.selected = static_cast<int>(i) < options_.depth_proposal_regions;
+    attempt.regions.push_back(logged);
+  }
+  // The newest verified view's rotation and depth offset (the first frame's when none).
+  Eigen::Matrix3d centred_rotation = ViewpointCompensation(k, k.Project(history_.back().translation)).transpose() *
+                                     history_.back().rotation;
+  double offset = 0.5 * bounding_radius_;
+  if (!detector_views_.empty()) {
+    centred_rotation = detector_views_.back().centred_rotation;
+    if (!std::isnan(detector_views_.back().depth_offset)) offset = detector_views_.back().depth_offset;
+  }
+  int retrieval_mask = -1, retrieval_region = -1;
+  const cv::Rect image(0, 0, k.width, k.height);
+  for (size_t i = 0; i < proposals.size() && static_cast<int>(i) < options_.depth_proposal_regions; ++i) {
+    const DepthProposal& proposal = proposals[i];
+    const int region_index = first_region + static_cast<int>(i);
+    const double size = std::sqrt(static_cast<double>(proposal.box.area()));
+    if (detector_ && detector_->view_count() > 0) {
+      // The detector inside the proposal grown by half its size on each side.
+      const int grow = static_cast<int>(std::ceil(0.5 * size));
+      const cv::Rect region = cv::Rect(proposal.box.x - grow, proposal.box.y - grow, proposal.box.width + 2 * grow,
+                                       proposal.box.height + 2 * grow) &
+                              image;
+      start = TimingClock::now();
+      const std::vector<Detection> found = detector_->Detect(frame.rgb, region, size);
+      Charge(result.module_ms, "detect", start);
+      if (!found.empty()) ConsiderDetection(frame, found.front(), region_index, attempt, result);
+    }
+    const Eigen::Vector2d centre(proposal.box.x + 0.5 * (proposal.box.width - 1.0),
+                                 proposal.box.y + 0.5 * (proposal.box.height - 1.0));
+    const Eigen::Matrix3d rotation = ViewpointCompensation(k, centre) * centred_rotation;
+    const Eigen::Vector3d centre_in_cam = k.BackProject(centre, proposal.depth + offset);
+    const int mask_index = ConsiderAt(frame, Rigid3d(rotation, centre_in_cam - rotation * center_in_obj_),
+                                      region_index, "depth", -2.0, attempt, result);
+    if (retrieval_mask < 0 && mask_index >= 0) {
+      retrieval_mask = mask_index;
+      retrieval_region = region_index;
+    }
+  }
+  if (retrieval_mask >= 0) TryRetrievalOnMask(frame, retrieval_mask, retrieval_region, attempt, result);
+}
+
 void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
   const Intrinsics& k = frame.intrinsics;
   const cv::Rect image(0, 0, k.width, k.height);
@@ -916,50 +1037,15 @@ void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt,
   const int first_region = static_cast<int>(attempt.regions.size() - found.size());
   int retrieval_mask = -1, retrieval_region = -1;
   for (size_t i = 0; i < found.size() && static_cast<int>(i) < options_.detect_hypotheses; ++i) {
-    const Detection& detection = found[i];
-    const DetectorView& view = detector_views_[detection.view];
-    // The view's pose moved to the box: its origin where the view's sat relative to its box,
-    // its depth from the surface measured there (or, without one, from the scale).
-    const Eigen::Vector2d box_centre(detection.box.x + 0.5 * (detection.box.width - 1.0),
-                                     detection.box.y + 0.5 * (detection.box.height - 1.0));
-    const Eigen::Vector2d origin_px = box_centre + view.origin_offset * std::sqrt(detection.box.area());
-    double depth = view.origin_depth / detection.scale;
-    const double offset = std::isnan(view.depth_offset) ? 0.5 * bounding_radius_ : view.depth_offset;
-    const double surface = SurfaceDepthNear(frame.depth, detection.box, depth - offset);
-    if (surface > 0.0) depth = surface + offset;
-    if (!(depth > 0.0)) continue;
-    const Eigen::Matrix3d rotation = ViewpointCompensation(k, origin_px) * view.centred_rotation;
-    const Rigid3d initial(rotation, k.BackProject(origin_px, depth));
-
-    start = TimingClock::now();
-    const MaskRender render = mask_renderer_.Render(initial, k);
-    Charge(result.module_ms, "mask_render", start);
-    if (render.empty()) continue;
-    start = TimingClock::now();
-    attempt.masks.push_back(segmenter_->Propagate(frame, render, ViewDirectionInObj(initial, center_in_obj_),
-                                                  2.0 * options_.min_search_margin_px));
-    Charge(result.module_ms, "segment", start);
-    const Segmentation& mask = attempt.masks.back();
     const int region_index = first_region + static_cast<int>(i);
-    attempt.regions[region_index].area = mask.area;
-    if (mask.area < options_.lost_min_area_px) continue;
-    Consider(frame, initial, mask, region_index, "detect", detection.score, attempt, result);
-    if (options_.detect_retrieval && retrieval_mask < 0) {
-      retrieval_mask = static_cast<int>(attempt.masks.size()) - 1;
+    const int mask_index = ConsiderDetection(frame, found[i], region_index, attempt, result);
+    if (options_.detect_retrieval && retrieval_mask < 0 && mask_index >= 0) {
+      retrieval_mask = mask_index;
       retrieval_region = region_index;
     }
   }
   // The dual-bank retrieval on the best detection's mask: rotations the views do not hold.
-  if (retrieval_mask >= 0) {
-    start = TimingClock::now();
-    const Segmentation& mask = attempt.masks[retrieval_mask];
-    Descriptor descriptor = ComputeDescriptor(mask.mask, frame.depth, k, options_.template_bank);
-    Charge(result.module_ms, "descriptor", start);
-    if (descriptor.size() > 0) {
-      const CandidateRegion candidate{&mask, std::move(descriptor), -2.0, retrieval_region};
-      TryRetrievalHypotheses(frame, candidate, attempt, result, false);
-    }
-  }
+  if (retrieval_mask >= 0) TryRetrievalOnMask(frame, retrieval_mask, retrieval_region, attempt, result);
 }
 
 TrackResult RRTrackTracker::Recover(const Frame& frame) {
@@ -973,8 +1059,10 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   // view yet, or none like the target's present aspect).
   const bool detector_used = detector_ && detector_->view_count() > 0;
   const size_t regions_before = attempt.regions.size();
+  const bool depth_used = options_.use_depth_proposals && !frame.depth.empty();
+  if (depth_used) TryDepthProposals(frame, attempt, result);
   if (detector_used) TryDetections(frame, attempt, result);
-  if (!detector_used || (attempt.regions.size() == regions_before &&
+  if (!(detector_used || depth_used) || (attempt.regions.size() == regions_before &&
                          (recovering_frames_ - 1) % options_.detect_fallback_interval == 0)) {
     for (const CandidateRegion& region : RankCandidateRegions(frame, attempt, result)) {
       TryRetrievalHypotheses(frame, region, attempt, result);
@@ -983,7 +1071,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   int accepted = Accept(attempt, tau_track, rho_accept);
   // A detection becomes the pose at once on strong evidence, otherwise once confirm_frames
   // consecutive frames accept agreeing poses; until then the frame reports no pose.
-  if (accepted >= 0 && detector_used && std::string(attempt.hypotheses[accepted].source) != "local") {
+  if (accepted >= 0 && (detector_used || depth_used) && std::string(attempt.hypotheses[accepted].source) != "local") {
     const RecoveryAttempt::Tried& tried = attempt.hypotheses[accepted];
     const bool strong = tried.evaluated.agreement.precision > tau_track + options_.strong_margin &&
                         tried.evaluated.agreement.support > rho_accept + options_.strong_margin &&

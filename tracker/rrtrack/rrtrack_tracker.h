@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tracker/detect/depth_proposals.h"
 #include "tracker/detect/linemod_detector.h"
 #include "tracker/rrtrack/adaptive_threshold.h"
 #include "tracker/rrtrack/color_depth_segmenter.h"
@@ -33,6 +34,7 @@ struct RRTrackOptions {
   ColorDepthSegmenterOptions segmenter;
   TemplateBankOptions template_bank;
   LineModDetectorOptions detector;
+  DepthProposalOptions depth_proposals;
 
   // Ablation switches (the paper's Table IV rows).
   bool use_recovery = true;             ///< false: loss is reported, refinement goes on
@@ -85,6 +87,9 @@ struct RRTrackOptions {
   /// A recovery needs at least this share of the hypothesis' rendered pixels with depth to
   /// agree with the observed depth (the ranker's depth-inlier cue; not in the paper).
   double accept_min_depth_inliers = 0.5;
+  /// A recovery also needs the ranker's score (its estimate of the probability that the
+  /// hypothesis is correct, once fitted: `rrbench fit ranker`) at least this (0: no bound).
+  double accept_min_score = 0.5;
   /// Recovery work logged per recovering frame in signals.recovery (docs/episode_format.md):
   /// at most this many hypotheses (0: no log). Regions are logged up to search_candidates + 1.
   int log_recovery_hypotheses = 32;
@@ -93,6 +98,11 @@ struct RRTrackOptions {
   /// whole-frame blob search and dual-bank retrieval only (as before the detector).
   bool use_detector = true;
   int detect_hypotheses = 2;  ///< best detections per frame that get a pose hypothesis
+  /// Recovery also searches object-sized surfaces of the depth image (docs/tracker.md, "Depth
+  /// proposals"): the best depth_proposal_regions of them each get the detector's best match
+  /// inside them and the newest verified view's pose moved onto them.
+  bool use_depth_proposals = true;
+  int depth_proposal_regions = 3;
   /// The predicted search region: a square of this many expected object sizes about the
   /// position extrapolated from the image motion before the loss, grown by the motion.
   double detect_region_sizes = 5.0;
@@ -170,6 +180,21 @@ class RRTrackTracker : public Tracker {
   /// the best detect_hypotheses detections turned into a pose from its view (rotation with
   /// viewpoint compensation, translation from the box and the depth or the scale).
   void TryDetections(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
+  /// The depth proposals' stage (see RRTrackOptions::use_depth_proposals).
+  void TryDepthProposals(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
+  /// A detection turned into a pose from its view (rotation with viewpoint compensation,
+  /// translation from the box and the depth or the scale) and considered; the index of its
+  /// mask in attempt.masks, -1 when it gave none.
+  int ConsiderDetection(const Frame& frame, const Detection& detection, int region_index, RecoveryAttempt& attempt,
+                        TrackResult& result);
+  /// The dual-bank retrieval's hypotheses that pass their bank's threshold (no fallback) on
+  /// attempt.masks[mask_index]: rotations no view holds.
+  void TryRetrievalOnMask(const Frame& frame, int mask_index, int region_index, RecoveryAttempt& attempt,
+                          TrackResult& result);
+  /// `initial` rendered, the segmenter's mask propagated about it and the pose considered
+  /// against that mask; the mask's index in attempt.masks, -1 when too small.
+  int ConsiderAt(const Frame& frame, const Rigid3d& initial, int region_index, const char* source, double similarity,
+                 RecoveryAttempt& attempt, TrackResult& result);
   /// Adds the verified observation as a detector view (the online anchor's twin).
   void AddDetectorView(const Frame& frame, const cv::Mat& mask, const Rigid3d& cam_from_obj, TrackResult* result);
   /// `allow_fallback`: when no template passes its bank's threshold, the wider offline sweep.

@@ -129,38 +129,42 @@ TEST_CASE("rrtrack reports the loss and recovers after the object comes back, po
   CHECK(po_recovered == -1);
 }
 
-TEST_CASE("rrtrack's detector finds the object where it reappears, and its pose is accepted", "[rrtrack]") {
+TEST_CASE("rrtrack's detector and depth proposals find the object where it reappears, and its pose is accepted",
+          "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const int before = 8, absent = 4, after = 6;
   // The same aspect as before the loss, 6 cm away in the image: the detector's first view holds it.
   const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0);
   const ObjectModel object{asset.mesh, asset.info, asset.name};
   const testing::TestView& first = sequence.views.front();
-  for (const bool use_detector : {true, false}) {
-    INFO("use_detector " << use_detector);
+  // Each search alone (the segmenter's blob search when neither runs): its regions reach the
+  // target and the accepted pose comes from them.
+  for (const std::string search : {"detect", "depth", "search"}) {
+    INFO("search " << search);
     nlohmann::json config = SmallConfig("rrtrack");
-    config["use_detector"] = use_detector;
+    config["use_detector"] = search == "detect";
+    config["use_depth_proposals"] = search == "depth";
     const TrackerFactory factory(config, "test");
     std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
     std::string accepted_source;
-    bool detected_on_target = false;
+    bool found_on_target = false;
     for (size_t i = 1; i < sequence.views.size(); ++i) {
       const TrackResult result = tracker->Track(sequence.views[i].frame);
       if (!sequence.visible[i] || !result.signals.contains("recovery")) continue;
       const cv::Rect truth = cv::boundingRect(sequence.views[i].visible_mask);
       for (const nlohmann::json& region : result.signals["recovery"]["regions"]) {
-        if (region["source"] != "detect") continue;
+        if (region["source"] != search) continue;
         const cv::Rect box(region["box"][0], region["box"][1], region["box"][2], region["box"][3]);
-        if ((box & truth).area() > 0.5 * (box | truth).area()) detected_on_target = true;
+        if ((box & truth).area() > 0.5 * (box | truth).area()) found_on_target = true;
       }
       for (const nlohmann::json& hypothesis : result.signals["recovery"]["hypotheses"]) {
         // The source of the region the accepted hypothesis was made for.
         if (hypothesis["accepted"]) accepted_source = result.signals["recovery"]["regions"][hypothesis["region"].get<int>()]["source"];
       }
     }
-    CHECK(detected_on_target == use_detector);
+    CHECK(found_on_target);
     INFO("accepted from a region of source " << accepted_source);
-    CHECK(accepted_source == (use_detector ? "detect" : "search"));
+    CHECK(accepted_source == search);
   }
 }
 
