@@ -65,6 +65,10 @@ std::string FrameErrorSignature(const std::vector<fs::path>& result_files, const
   return signature.Hex();
 }
 
+std::string FrameErrorComment(const std::string& signature) {
+  return std::string("signature ") + signature + " " + kFrameErrorsVersion;
+}
+
 fs::path FrameErrorCachePath(const fs::path& out_dir, const std::string& signature) {
   return out_dir / ("frame_errors." + signature + ".csv");
 }
@@ -72,7 +76,7 @@ fs::path FrameErrorCachePath(const fs::path& out_dir, const std::string& signatu
 std::vector<FrameErrorRecord> CachedFrameErrors(const fs::path& path, const std::string& signature,
                                                 const std::function<std::vector<FrameErrorRecord>()>& compute,
                                                 bool* hit) {
-  const std::string comment = std::string("signature ") + signature + " " + kFrameErrorsVersion;
+  const std::string comment = FrameErrorComment(signature);
   if (fs::exists(path)) {
     std::string found;
     std::vector<FrameErrorRecord> cached = ReadFrameErrorsCsv(path, &found);

@@ -35,6 +35,9 @@ std::string FrameErrorSignature(const std::vector<std::filesystem::path>& result
                                 const std::filesystem::path& bench_dir, const GroundTruth& truth,
                                 const ErrorOptions& errors, const ModelPointOptions& model_points);
 
+/// The first-line comment of a frame-errors CSV cached under `signature` (with kFrameErrorsVersion).
+std::string FrameErrorComment(const std::string& signature);
+
 /// `out_dir`/frame_errors.<signature>.csv.
 std::filesystem::path FrameErrorCachePath(const std::filesystem::path& out_dir, const std::string& signature);
 

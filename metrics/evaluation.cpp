@@ -18,6 +18,8 @@ void EvalOptions::Check() const {
   if (out_dir.empty()) throw InputError("", "--out", "an output folder");
   errors.Check();
   model_points.Check();
+  if (shard) shard->Check();
+  if (merge && shard) throw InputError("", "--merge", "no --shard with --merge");
   scores.Check();
 }
 
@@ -32,6 +34,16 @@ EvalOutput Evaluate(const EvalOptions& options) {
       FrameErrorSignature(loaded.files, options.bench_dir, truth, options.errors, options.model_points);
   EvalOutput output;
   output.frame_errors_path = FrameErrorCachePath(options.out_dir, signature);
+  if (options.shard) {
+    std::set<int> obj_ids;
+    for (size_t index : ShardEpisodes(truth, *options.shard)) obj_ids.insert(truth.episodes[index].info.obj_id);
+    const std::map<int, ObjectModel> models =
+        LoadObjectModels(options.bench_dir / "models", obj_ids, options.model_points);
+    output.shard = ComputeFrameErrorShard(truth, models, matched, options.errors, options.out_dir, signature,
+                                          *options.shard);
+    output.scored = false;
+    return output;
+  }
   const auto compute = [&] {
     std::set<int> obj_ids;
     for (const GtEpisode& episode : truth.episodes) obj_ids.insert(episode.info.obj_id);
@@ -39,9 +51,10 @@ EvalOutput Evaluate(const EvalOptions& options) {
         LoadObjectModels(options.bench_dir / "models", obj_ids, options.model_points);
     return ComputeFrameErrors(truth, models, matched, options.errors);
   };
-  if (!options.use_cache) fs::remove(output.frame_errors_path);
+  if (!options.use_cache && !options.merge) fs::remove(output.frame_errors_path);
   const std::vector<FrameErrorRecord> records =
-      CachedFrameErrors(output.frame_errors_path, signature, compute, &output.cache_hit);
+      options.merge ? MergeFrameErrorParts(truth, options.out_dir, signature, output.frame_errors_path)
+                    : CachedFrameErrors(output.frame_errors_path, signature, compute, &output.cache_hit);
 
   output.scores = ComputeScores(loaded.method, records, truth.families, truth.objects, truth.events, options.scores);
   const std::map<std::string, RuntimeGroup> runtime = ComputeRuntimeBreakdown(loaded.results);

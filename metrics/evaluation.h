@@ -1,10 +1,13 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "dataset/core/shard.h"
 #include "metrics/aggregation.h"
+#include "metrics/error_parts.h"
 #include "metrics/error_cache.h"
 #include "metrics/object_models.h"
 #include "metrics/recovery_funnel.h"
@@ -22,6 +25,11 @@ struct EvalOptions {
   ModelPointOptions model_points;
   ScoreOptions scores;
   bool use_cache = true;               ///< reuse frame errors cached under the same signature
+  /// Only the error stage of this shard's episodes (ComputeFrameErrorShard): writes their parts,
+  /// scores nothing. 0/1 is a shard too (every episode's part), so an array of one job works.
+  std::optional<Shard> shard;
+  /// Join the shards' error parts (MergeFrameErrorParts) instead of computing errors, then score.
+  bool merge = false;
   void Check() const;                  ///< throws InputError for a bad option
 };
 
@@ -33,13 +41,17 @@ struct EvalOutput {
   std::filesystem::path frame_errors_path;
   bool cache_hit = false;
   RecoveryFunnel funnel;  ///< from the results' signals.recovery (all zero without)
+  bool scored = true;        ///< false for a shard: only `shard` is set
+  ErrorShardReport shard;    ///< what a shard computed
 };
 
 /// Loads the ground truth and the results, matches them (MatchResults' rules), computes or
 /// reuses the per-frame errors, scores them, and writes atomically into out_dir:
 /// scores.json, frame_errors.<signature>.csv, scoring_context.json and eval_config.json (the
 /// resolved options). scores.json names the other files, so `rrbench report` can rebuild
-/// every table from it without the benchmark.
+/// every table from it without the benchmark. With a shard, only that shard's error parts are
+/// written; with `merge`, the parts are joined and scored, and every file written is byte for
+/// byte what one unsharded evaluation writes.
 EvalOutput Evaluate(const EvalOptions& options);
 
 }  // namespace rrbench::metrics

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "dataset/core/atomic_file.h"
+#include "dataset/core/shard.h"
 #include "metrics/evaluation.h"
 #include "metrics/tables.h"
 #include "tools/command.h"
@@ -16,6 +17,7 @@ void AddEvalCommand(CLI::App& app, Action& run) {
     std::string bench, results, out, auc = "exact";
     bool no_cache = false;
     bool json = false;
+    std::string shard;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(
@@ -53,13 +55,22 @@ void AddEvalCommand(CLI::App& app, Action& run) {
       ->capture_default_str();
   command->add_flag("--no-cache", options->no_cache, "recompute the frame errors even when cached");
   command->add_flag("--json", options->json, "print scores.json instead of the Markdown summary");
+  command->add_option("--shard", options->shard,
+                      "K/N: only the error stage of shard K (0-based) of N, a partition of the episodes by "
+                      "frame count, into OUT/frame_errors.<signature>.parts/; a rerun resumes (docs/cluster.md)");
+  command->add_flag("--merge", options->eval.merge,
+                    "join the shards' error parts (same options), then score: no error computed, "
+                    "fail naming missing episodes")
+      ->excludes("--shard");
   command->footer(
       "Writes OUT/scores.json, OUT/frame_errors.<signature>.csv (reused while the inputs and error\n"
       "options are unchanged), OUT/scoring_context.json and OUT/eval_config.json.\n"
       "Examples:\n"
       "  rrbench eval --bench out/mini --results out/track/rrtrack/results.jsonl --out out/eval/rrtrack\n"
       "  rrbench eval --bench out/mini --results fp_debug/ --method FoundationPose --out out/eval/fp\n"
-      "  rrbench eval --bench out/mini --results gigapose_mini-test.csv --auc vocap --out out/eval/gp --json");
+      "  rrbench eval --bench out/mini --results gigapose_mini-test.csv --auc vocap --out out/eval/gp --json\n"
+      "  rrbench eval --bench out/mini --results out/r --out out/eval/r --shard 0/2   # and 1/2\n"
+      "  rrbench eval --bench out/mini --results out/r --out out/eval/r --merge");
   command->callback([&run, options] {
     run = [options] {
       metrics::EvalOptions eval = options->eval;
@@ -69,7 +80,14 @@ void AddEvalCommand(CLI::App& app, Action& run) {
       EnsureWritableFolder(eval.out_dir);
       eval.scores.auc_method = metrics::ParseAucMethod(options->auc, "--auc");
       eval.use_cache = !options->no_cache;
+      if (!options->shard.empty()) eval.shard = ParseShard(options->shard);
       const metrics::EvalOutput output = metrics::Evaluate(eval);
+      if (!output.scored) {
+        std::cerr << "rrbench: shard " << eval.shard->ToString() << ": frame errors of " << output.shard.episodes
+                  << " episodes (" << output.shard.computed << " computed, the others complete) in "
+                  << output.shard.parts_dir.string() << "; after every shard: rrbench eval ... --merge\n";
+        return 0;
+      }
       if (options->json) {
         std::cout << output.scores_json.dump(2) << '\n';
         return 0;

@@ -5,6 +5,8 @@
 #include <optional>
 #include <thread>
 
+#include "dataset/core/shard.h"
+
 #include "dataset/core/atomic_file.h"
 #include "dataset/generator/benchmark_generator.h"
 #include "tools/command.h"
@@ -20,6 +22,8 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
     int jobs = 1;
     std::string assets;
     bool no_contact_sheets = false;
+    std::string shard;
+    bool merge = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand("generate", "Generate a benchmark: render every video of a preset into BOP episode folders");
@@ -31,12 +35,21 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
       ->check(CLI::Range(1, 64));
   command->add_option("--assets", options->assets, "folder of real meshes (NAME.ply/.obj/...) that replace procedural assets");
   command->add_flag("--no-contact-sheets", options->no_contact_sheets, "skip contact_sheet.png in each scene folder");
+  command->add_option("--shard", options->shard,
+                      "K/N: render only shard K (0-based) of N, a partition of the videos by render cost; "
+                      "then one --merge run annotates and writes benchmark.json (docs/cluster.md)");
+  command->add_flag("--merge", options->merge,
+                    "join the shards in --out: render nothing, fail naming the videos left unfinished")
+      ->excludes("--shard");
   command->footer(
       "Examples:\n"
       "  rrbench generate --preset mini --out out/mini\n"
       "  rrbench generate --preset full --out out/full --jobs 2\n"
       "  rrbench generate --preset scenes/my_preset.json --out out/mine --assets ~/ycb_models\n"
-      "An interrupted run is resumed by the same command; the result is byte-identical.");
+      "  rrbench generate --preset mini --out out/mini --shard 0/3   # ... 1/3, 2/3, at once or anywhere\n"
+      "  rrbench generate --preset mini --out out/mini --merge\n"
+      "An interrupted run (or shard) is resumed by the same command; the result is byte-identical\n"
+      "to one uninterrupted, unsharded run.");
   command->callback([&run, options] {
     run = [options] {
       const Preset preset = ReadPreset(ResolvePresetPath(options->preset));
@@ -52,6 +65,19 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
       };
       EnsureWritableFolder(options->out);
       const auto start = std::chrono::steady_clock::now();
+      if (!options->shard.empty()) {
+        const Shard shard = ParseShard(options->shard);
+        const std::vector<int> scene_ids = GenerateBenchmarkShard(preset, options->out, generate, shard);
+        bar.Finish();
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::string list;
+        for (int scene_id : scene_ids) list += " " + std::to_string(scene_id);
+        std::cerr << "rrbench: shard " << shard.ToString() << " rendered " << scene_ids.size() << " videos (scenes"
+                  << (list.empty() ? " none" : list) << ") in " << static_cast<int>(seconds + 0.5) << " s into "
+                  << options->out << "; after every shard: rrbench generate --merge\n";
+        return 0;
+      }
+      generate.merge = options->merge;
       const BenchmarkInfo info = GenerateBenchmark(preset, options->out, generate);
       bar.Finish();
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -50,6 +50,42 @@ std::string ObjectName(int obj_id) {
   return name;
 }
 
+/// The results part of one episode in a sharded run: OUT/episodes/<scene_id>_<episode_id>.jsonl
+/// (and .csv beside it, the BOP rows without their header).
+std::filesystem::path EpisodePartPath(const std::filesystem::path& out, const EpisodeJob& job) {
+  char name[40];
+  std::snprintf(name, sizeof(name), "%06d_%06d.jsonl", job.scene_id, job.episode.episode_id);
+  return out / "episodes" / name;
+}
+
+/// Writes one episode's part: the CSV rows first, then the JSONL, whose presence marks the part
+/// complete (both atomic, so a killed shard leaves no part that looks complete).
+void WriteEpisodePart(const std::vector<FrameResult>& results, const std::filesystem::path& jsonl) {
+  std::filesystem::path csv = jsonl;
+  csv.replace_extension(".csv");
+  const std::filesystem::path staging = TemporarySiblingPath(csv);
+  WriteBopResultsCsv(results, staging);
+  std::string rows = ReadFileToString(staging);
+  std::filesystem::remove(staging);
+  rows.erase(0, rows.find('\n') + 1);  // the header, written once by the merge
+  WriteFileAtomically(csv, rows);
+  WriteResultsJsonl(results, jsonl);
+}
+
+/// Checks (or records) that the parts in OUT/episodes belong to this tracker config and
+/// benchmark, so that shards of different runs never mix in one folder.
+void ClaimEpisodeParts(const std::filesystem::path& out, const nlohmann::json& identity) {
+  const std::filesystem::path path = out / "episodes" / "tracker.json";
+  if (std::filesystem::exists(path)) {
+    if (ReadJsonFile(path) != identity) {
+      throw InputError(path.string(), "", "the tracker config and benchmark of this run, as every shard's (another run's "
+                                          "shards are here: use another --out)");
+    }
+    return;
+  }
+  WriteJsonFile(identity, path);
+}
+
 /// Tracks one episode; the tracker sees the ground truth of the first frame only.
 std::vector<FrameResult> TrackEpisode(const EpisodeJob& job, const ObjectModel& object,
                                       const TrackerFactory& factory, std::atomic<int64_t>& frames_done) {
@@ -116,6 +152,65 @@ class SingleThreadedOpenCv {
   int previous_;
 };
 
+/// OUT/config.json: the resolved tracker config and what the run covered.
+void WriteTrackConfig(const std::filesystem::path& out, const TrackerFactory& factory, const std::filesystem::path& bench,
+                      int jobs, size_t episodes, size_t frames) {
+  WriteJsonFile({{"tracker", factory.resolved_config()},
+                 {"bench", std::filesystem::absolute(bench).string()},
+                 {"jobs", jobs},
+                 {"episodes", episodes},
+                 {"frames", frames}},
+                out / "config.json");
+}
+
+/// `rrbench track --merge`: the parts of every episode, in the results' order, joined into the
+/// files one unsharded run writes. Parts are joined as text, so no number is re-read and
+/// re-printed.
+TrackSummary MergeEpisodeParts(const TrackOptions& options, const std::vector<EpisodeJob>& jobs,
+                               const TrackerFactory& factory, const std::filesystem::path& bench) {
+  const std::filesystem::path out = options.out;
+  std::vector<std::string> missing;
+  for (const EpisodeJob& job : jobs) {
+    if (!std::filesystem::exists(EpisodePartPath(out, job))) missing.push_back(EpisodePartPath(out, job).stem().string());
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 5) list += ", ...";
+    throw InputError((out / "episodes").string(), "--merge",
+                     "a part of every episode, written by its shard (" + std::to_string(missing.size()) + " of " +
+                         std::to_string(jobs.size()) + " missing: " + list + "; rerun their shards)");
+  }
+  std::string jsonl, csv = "scene_id,im_id,obj_id,score,R,t,time\n";
+  size_t frames = 0;
+  double tracked_seconds = 0.0;
+  int64_t tracked_frames = 0;
+  for (const EpisodeJob& job : jobs) {
+    const std::filesystem::path part = EpisodePartPath(out, job);
+    jsonl += ReadFileToString(part);
+    std::filesystem::path rows = part;
+    csv += ReadFileToString(rows.replace_extension(".csv"));
+    for (const FrameResult& result : ReadResultsJsonl(part)) {
+      ++frames;
+      if (result.state != "initialised") {
+        tracked_seconds += result.time_s;
+        ++tracked_frames;
+      }
+    }
+  }
+  WriteFileAtomically(out / "results.jsonl", jsonl);
+  WriteFileAtomically(out / "results_bop.csv", csv);
+  WriteTrackConfig(out, factory, bench, options.jobs, jobs.size(), frames);
+  TrackSummary summary;
+  summary.episodes = static_cast<int>(jobs.size());
+  summary.frames = static_cast<int64_t>(frames);
+  summary.fps = tracked_seconds > 0.0 ? tracked_frames / tracked_seconds : 0.0;
+  summary.results_path = out / "results.jsonl";
+  std::cerr << "rrbench: merged " << jobs.size() << " episodes, " << frames << " frames of " << factory.type()
+            << " into " << out.string() << "\n";
+  return summary;
+}
+
 }  // namespace
 
 TrackSummary TrackBenchmark(const TrackOptions& options) {
@@ -140,36 +235,62 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   const BenchmarkInfo info = ReadBenchmarkInfo(bench);
   const std::map<int, ModelInfo> model_infos = ReadModelsInfo(bench / "models");
   std::vector<EpisodeJob> jobs;
-  std::map<int, ObjectModel> objects;
   for (const FamilyInfo& family : info.families) {
     for (int scene_id : family.scene_ids) {
       const std::filesystem::path scene_dir = bench / family.name / SceneFolderName(scene_id);
       const SceneEpisodes episodes = ReadSceneEpisodes(scene_dir);
       for (const EpisodeInfo& episode : episodes.episodes) {
         jobs.push_back({scene_dir, scene_id, episode, episode.last_image - episode.first_image + 1});
-        if (!objects.count(episode.obj_id)) {
-          const auto model_info = model_infos.find(episode.obj_id);
-          if (model_info == model_infos.end()) {
-            throw InputError((bench / "models" / "models_info.json").string(), std::to_string(episode.obj_id),
-                             "an entry for every tracked object");
-          }
-          ObjectModel object;
-          MeshLoadOptions load;
-          load.scale_to_metres = 0.001;  // BOP models are in millimetres
-          object.mesh = LoadMesh(ModelPath(bench / "models", episode.obj_id), load);
-          object.info = model_info->second;
-          object.name = ObjectName(episode.obj_id);
-          objects.emplace(episode.obj_id, std::move(object));
-        }
       }
     }
+  }
+  // The results' order, so that a merge of per-episode parts reads as one run's files.
+  std::stable_sort(jobs.begin(), jobs.end(), [](const EpisodeJob& a, const EpisodeJob& b) {
+    return std::tie(a.scene_id, a.episode.obj_id, a.episode.episode_id) <
+           std::tie(b.scene_id, b.episode.obj_id, b.episode.episode_id);
+  });
+  const bool sharded = options.shard.has_value() || options.merge;
+  const Shard shard = options.shard.value_or(Shard{});
+  if (sharded) {
+    shard.Check();
+    ClaimEpisodeParts(out, {{"tracker", factory.resolved_config()}, {"bench", std::filesystem::absolute(bench).string()}});
+  }
+  if (options.merge) return MergeEpisodeParts(options, jobs, factory, bench);
+  // This run's episodes: all of them, or this shard's less those already complete.
+  std::vector<size_t> todo;
+  {
+    std::vector<double> costs;
+    for (const EpisodeJob& job : jobs) costs.push_back(job.frames);
+    const std::vector<int> shard_of = AssignShards(costs, shard.count);
+    for (size_t i = 0; i < jobs.size(); ++i) {
+      if (shard_of[i] != shard.index) continue;
+      if (sharded && std::filesystem::exists(EpisodePartPath(out, jobs[i]))) continue;
+      todo.push_back(i);
+    }
+  }
+  std::map<int, ObjectModel> objects;
+  for (size_t index : todo) {
+    const EpisodeInfo& episode = jobs[index].episode;
+    if (objects.count(episode.obj_id)) continue;
+    const auto model_info = model_infos.find(episode.obj_id);
+    if (model_info == model_infos.end()) {
+      throw InputError((bench / "models" / "models_info.json").string(), std::to_string(episode.obj_id),
+                       "an entry for every tracked object");
+    }
+    ObjectModel object;
+    MeshLoadOptions load;
+    load.scale_to_metres = 0.001;  // BOP models are in millimetres
+    object.mesh = LoadMesh(ModelPath(bench / "models", episode.obj_id), load);
+    object.info = model_info->second;
+    object.name = ObjectName(episode.obj_id);
+    objects.emplace(episode.obj_id, std::move(object));
   }
   // Viewpoint models first (built or loaded once per object), so episode timings are honest.
   std::cerr << "rrbench: preparing viewpoint models of " << objects.size() << " objects\n";
   for (const auto& [obj_id, object] : objects) factory.ViewpointModelFor(object);
 
   int64_t frames_total = 0;
-  for (const EpisodeJob& job : jobs) frames_total += job.frames;
+  for (size_t index : todo) frames_total += jobs[index].frames;
   std::atomic<int64_t> frames_done{0};
   std::atomic<size_t> next{0};
   std::vector<std::vector<FrameResult>> per_episode(jobs.size());
@@ -177,29 +298,39 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   std::exception_ptr error;
   std::atomic<int> workers_finished{0};
   auto worker = [&] {
-    for (size_t index = next++; index < jobs.size(); index = next++) {
+    for (size_t slot = next++; slot < todo.size(); slot = next++) {
+      const size_t index = todo[slot];
       try {
         per_episode[index] = TrackEpisode(jobs[index], objects.at(jobs[index].episode.obj_id), factory, frames_done);
+        if (sharded) WriteEpisodePart(per_episode[index], EpisodePartPath(out, jobs[index]));
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
-        next = jobs.size();
+        next = todo.size();
       }
     }
     ++workers_finished;
   };
   ProgressBar bar("track " + factory.type());
   std::vector<std::thread> threads;
-  const int thread_count = std::min<int>(options.jobs, std::max<size_t>(jobs.size(), 1));
+  const int thread_count = std::min<int>(options.jobs, std::max<size_t>(todo.size(), 1));
   for (int t = 0; t < thread_count; ++t) threads.emplace_back(worker);
   while (workers_finished.load() < thread_count) {
-    bar.Update(frames_done.load(), frames_total, std::to_string(jobs.size()) + " episodes");
+    bar.Update(frames_done.load(), frames_total, std::to_string(todo.size()) + " episodes");
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   for (std::thread& thread : threads) thread.join();
-  bar.Update(frames_done.load(), frames_total, std::to_string(jobs.size()) + " episodes");
+  bar.Update(frames_done.load(), frames_total, std::to_string(todo.size()) + " episodes");
   bar.Finish();
   if (error) std::rethrow_exception(error);
+  if (sharded) {
+    TrackSummary summary;
+    summary.episodes = static_cast<int>(todo.size());
+    std::cerr << "rrbench: shard " << shard.ToString() << " tracked " << todo.size() << " episodes with "
+              << factory.type() << " into " << (out / "episodes").string()
+              << "; after every shard: rrbench track ... --merge\n";
+    return summary;
+  }
 
   std::vector<FrameResult> results;
   double tracked_seconds = 0.0;
@@ -218,13 +349,7 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   });
   WriteResultsJsonl(results, out / "results.jsonl");
   WriteBopResultsCsv(results, out / "results_bop.csv");
-  nlohmann::json resolved = factory.resolved_config();
-  WriteJsonFile({{"tracker", resolved},
-                 {"bench", std::filesystem::absolute(bench).string()},
-                 {"jobs", options.jobs},
-                 {"episodes", jobs.size()},
-                 {"frames", results.size()}},
-                out / "config.json");
+  WriteTrackConfig(out, factory, bench, options.jobs, jobs.size(), results.size());
   TrackSummary summary;
   summary.episodes = static_cast<int>(jobs.size());
   summary.frames = static_cast<int64_t>(results.size());
@@ -254,14 +379,24 @@ void AddTrackCommand(CLI::App& app, Action& run) {
   command->add_option("--jobs", options->jobs, "episodes tracked at once; each tracker runs on one thread")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  auto shard = std::make_shared<std::string>();
+  command->add_option("--shard", *shard,
+                      "K/N: track only shard K (0-based) of N, a partition of the episodes by frame count, "
+                      "into OUT/episodes/; a rerun resumes (docs/cluster.md)");
+  command->add_flag("--merge", options->merge,
+                    "join the shards' OUT/episodes/ into the results files: track nothing, fail naming missing episodes")
+      ->excludes("--shard");
   command->footer(
       "Examples:\n"
       "  rrbench track --bench out/mini --tracker poseonly --out out/mini_poseonly\n"
+      "  rrbench track --bench out/mini --tracker rrtrack --out out/r --shard 1/4   # and 0/4, 2/4, 3/4\n"
+      "  rrbench track --bench out/mini --tracker rrtrack --out out/r --merge\n"
       "  rrbench track --bench out/mini --tracker poseonly --config my_refiner.json --out out/r --jobs 2\n"
       "Writes OUT/results.jsonl (per frame: pose, state, score, per-module ms, signals),\n"
       "OUT/results_bop.csv (BOP results format) and OUT/config.json (the resolved config).");
-  command->callback([&run, options] {
-    run = [options] {
+  command->callback([&run, options, shard] {
+    run = [options, shard] {
+      if (!shard->empty()) options->shard = ParseShard(*shard);
       return TrackBenchmark(*options).frames >= 0 ? 0 : 1;
     };
   });

@@ -1,6 +1,7 @@
 #include "dataset/generator/benchmark_generator.h"
 
 #include <algorithm>
+#include <chrono>
 #include <atomic>
 #include <cstdio>
 #include <map>
@@ -51,7 +52,17 @@ void ClaimOutput(const fs::path& out, const std::string& preset, uint64_t seed) 
   const nlohmann::json marker = {{"preset", preset}, {"seed", seed}};
   if (fs::exists(out, error)) {
     if (!fs::is_directory(out, error)) throw InputError(out.string(), "", "expected a folder for the benchmark (it is a file)");
-    const bool empty = fs::directory_iterator(out, error) == fs::directory_iterator();
+    // Empty, or holding only temporaries (TemporarySiblingPath's .<name>.tmp.<pid>.<n>: the
+    // write probe or the marker of a shard of the same array job, which claim the folder at once).
+    bool empty = true;
+    for (const fs::directory_entry& entry : fs::directory_iterator(out, error)) {
+      const std::string name = entry.path().filename().string();
+      if (name.empty() || name[0] != '.' || name.find(".tmp.") == std::string::npos) empty = false;
+    }
+    if (!empty && !fs::exists(out / kMarker, error)) {
+      // A concurrent shard may be renaming its marker into place right now.
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
     if (!empty) {
       const fs::path marker_path = out / kMarker;
       const std::string expectation = "expected a missing or empty folder, or an earlier generation of preset '" +
@@ -122,6 +133,13 @@ std::vector<PlannedVideo> PlanVideos(const Preset& preset, const fs::path& out, 
   return videos;
 }
 
+/// The relative cost of rendering a video: frames x exposure passes x (1 + objects / 4).
+double RenderCost(const SceneDescription& description) {
+  const RgbParameters& rgb = description.sensor.rgb;
+  const int passes = 1 + (rgb.exposure_s > 0.0 && rgb.motion_blur_samples > 1 ? rgb.motion_blur_samples - 1 : 0);
+  return static_cast<double>(description.frame_count()) * passes * (1.0 + 0.25 * description.objects.size());
+}
+
 /// Renders the planned videos, `options.jobs` at a time, reporting progress per frame and video.
 void RenderVideos(const std::vector<PlannedVideo>& videos, const GenerateOptions& options) {
   GenerateProgress progress;
@@ -145,14 +163,12 @@ void RenderVideos(const std::vector<PlannedVideo>& videos, const GenerateOptions
   std::vector<size_t> order(videos.size());
   std::vector<double> cost(videos.size());
   for (size_t i = 0; i < videos.size(); ++i) {
-    const SceneDescription& description = videos[i].build.description;
-    const RgbParameters& rgb = description.sensor.rgb;
-    const int passes = 1 + (rgb.exposure_s > 0.0 && rgb.motion_blur_samples > 1 ? rgb.motion_blur_samples - 1 : 0);
     order[i] = i;
-    cost[i] = static_cast<double>(description.frame_count()) * passes * (1.0 + 0.25 * description.objects.size());
+    cost[i] = RenderCost(videos[i].build.description);
   }
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
   std::atomic<size_t> next{0};
+  std::vector<int> incomplete;  // scene ids of videos left unfinished (merge only)
   std::vector<std::exception_ptr> failures(jobs);
   std::vector<std::thread> workers;
   for (int job = 0; job < jobs; ++job) {
@@ -163,7 +179,12 @@ void RenderVideos(const std::vector<PlannedVideo>& videos, const GenerateOptions
           GeneratorOptions generator;
           generator.render_threads = std::max(1, static_cast<int>(hardware) / jobs);
           generator.on_frame = [&] { report(false); };
-          GenerateScene(video.build.description, video.scene_dir, generator);
+          if (options.merge) generator.max_new_frames = 0;
+          const GeneratorReport done = GenerateScene(video.build.description, video.scene_dir, generator);
+          if (!done.complete) {
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            incomplete.push_back(video.scene_id);
+          }
           report(true);
         }
       } catch (...) {
@@ -175,7 +196,15 @@ void RenderVideos(const std::vector<PlannedVideo>& videos, const GenerateOptions
   for (const std::exception_ptr& failure : failures) {
     if (failure) std::rethrow_exception(failure);
   }
-
+  if (!incomplete.empty()) {
+    std::sort(incomplete.begin(), incomplete.end());
+    std::string list;
+    for (int scene_id : incomplete) list += (list.empty() ? "" : ", ") + SceneFolderName(scene_id);
+    throw InputError(videos.front().scene_dir.parent_path().parent_path().string(), "--merge",
+                     "every video rendered by its shard before the merge (" + std::to_string(incomplete.size()) +
+                         " of " + std::to_string(videos.size()) + " unfinished: scenes " + list +
+                         "; rerun their shards)");
+  }
 }
 
 /// Annotates the rendered videos in scene order, so that episode and event ids count up through
@@ -251,15 +280,63 @@ void WriteModels(const std::map<int, std::string>& tracked, AssetLibrary& assets
 
 }  // namespace
 
-BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const GenerateOptions& options) {
-  const uint64_t seed = options.seed.value_or(preset.seed);
+namespace {
+
+AssetLibrary PresetAssets(const Preset& preset, const GenerateOptions& options) {
   AssetLibrary assets(options.assets_dir);
   for (const PresetFamily& family : preset.families) {
     for (const auto& [name, file] : family.script.asset_files) {
       assets.AddFile(name, file.mesh, file.options, family.script.source.string());
     }
   }
+  return assets;
+}
+
+/// The planned videos of shard `shard` (AssignShards over RenderCost), in scene order.
+std::vector<PlannedVideo> ShardOf(std::vector<PlannedVideo> videos, const Shard& shard) {
+  shard.Check();
+  std::vector<double> costs;
+  for (const PlannedVideo& video : videos) costs.push_back(RenderCost(video.build.description));
+  const std::vector<int> shard_of = AssignShards(costs, shard.count);
+  std::vector<PlannedVideo> mine;
+  for (size_t i = 0; i < videos.size(); ++i) {
+    if (shard_of[i] == shard.index) mine.push_back(std::move(videos[i]));
+  }
+  return mine;
+}
+
+}  // namespace
+
+std::vector<int> ShardSceneIds(const Preset& preset, const GenerateOptions& options, const Shard& shard) {
+  AssetLibrary assets = PresetAssets(preset, options);
+  std::vector<int> ids;
+  for (const PlannedVideo& video : ShardOf(PlanVideos(preset, "", options.seed.value_or(preset.seed), assets), shard)) {
+    ids.push_back(video.scene_id);
+  }
+  return ids;
+}
+
+std::vector<int> GenerateBenchmarkShard(const Preset& preset, const fs::path& out, const GenerateOptions& options,
+                                        const Shard& shard) {
+  const uint64_t seed = options.seed.value_or(preset.seed);
+  AssetLibrary assets = PresetAssets(preset, options);
+  const std::vector<PlannedVideo> videos = ShardOf(PlanVideos(preset, out, seed, assets), shard);
+  ClaimOutput(out, preset.name, seed);
+  GenerateOptions render = options;
+  render.merge = false;
+  if (!videos.empty()) RenderVideos(videos, render);
+  std::vector<int> ids;
+  for (const PlannedVideo& video : videos) ids.push_back(video.scene_id);
+  return ids;
+}
+
+BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const GenerateOptions& options) {
+  const uint64_t seed = options.seed.value_or(preset.seed);
+  AssetLibrary assets = PresetAssets(preset, options);
   const std::vector<PlannedVideo> videos = PlanVideos(preset, out, seed, assets);
+  if (options.merge && !fs::exists(out / kMarker)) {
+    throw InputError(out.string(), "--merge", "a folder the shards of this preset generated into");
+  }
   ClaimOutput(out, preset.name, seed);
   RenderVideos(videos, options);
   std::map<int, std::string> tracked;  // obj_id -> asset name

@@ -8,6 +8,7 @@
 
 #include "dataset/bop/benchmark_info.h"
 #include "dataset/bop/episodes.h"
+#include "dataset/core/shard.h"
 #include "dataset/scenarios/visibility_events.h"
 #include "dataset/scenarios/scenario_script.h"
 
@@ -27,6 +28,9 @@ struct GenerateOptions {
   int jobs = 1;                            ///< videos generated at once
   std::filesystem::path assets_dir;        ///< real meshes that replace procedural assets by name
   bool contact_sheets = true;              ///< contact_sheet.png in every scene folder
+  /// Join shards only (GenerateBenchmark): render nothing, and refuse with InputError, naming
+  /// them, when videos are not complete (a shard failed or still runs).
+  bool merge = false;
   std::function<void(const GenerateProgress&)> progress;  ///< called from worker threads, serialised
 };
 
@@ -48,5 +52,19 @@ SceneEpisodes AnnotateScene(const std::filesystem::path& scene_dir, const EventA
 /// as an uninterrupted one). Anything else is refused with InputError, so nothing a user made is
 /// overwritten.
 BenchmarkInfo GenerateBenchmark(const Preset& preset, const std::filesystem::path& out, const GenerateOptions& options);
+
+/// The scene ids of the videos that shard `shard` of the preset renders: the videos are
+/// assigned by AssignShards over their render cost (frames x exposure passes x objects), so the
+/// partition depends only on the preset and seed, and every shard computes it alone.
+std::vector<int> ShardSceneIds(const Preset& preset, const GenerateOptions& options, const Shard& shard);
+
+/// Renders the videos of shard `shard` (ShardSceneIds) into `out`, which is claimed as by
+/// GenerateBenchmark, and nothing else: no episodes.json, models or benchmark.json, which need
+/// every video and are written by GenerateBenchmark over the whole folder once every shard is
+/// done (GenerateOptions::merge). Shards of the same preset and seed can run at once into the
+/// same folder (each writes only its scene folders, every file atomically), and a shard rerun
+/// resumes as GenerateBenchmark does. Returns the scene ids rendered.
+std::vector<int> GenerateBenchmarkShard(const Preset& preset, const std::filesystem::path& out,
+                                        const GenerateOptions& options, const Shard& shard);
 
 }  // namespace rrbench
