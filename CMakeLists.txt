@@ -51,12 +51,14 @@ endif()
 target_compile_definitions(rrbench_build_options INTERFACE
   RRBENCH_VERSION="${PROJECT_VERSION}")
 
+include(GNUInstallDirs)
 include(cmake/rrbench_rooms.cmake)
 
 add_subdirectory(dataset)
 add_subdirectory(tracker)
 add_subdirectory(metrics)
 add_subdirectory(tools)
+include(cmake/install.cmake)
 
 if(RRBENCH_TESTS)
   enable_testing()

@@ -5,14 +5,24 @@
 
 #include "dataset/core/input_error.h"
 #include "tools/command.h"
+#include "tools/tracker_plugins.h"
 
 int main(int argc, char** argv) {
+  // Plugins first: the --tracker help of track, run and bench lists their trackers.
+  try {
+    rrbench::tools::LoadTrackerPlugins();
+  } catch (const rrbench::InputError& e) {
+    std::cerr << "rrbench: " << e.what() << '\n';
+    return 2;
+  }
   CLI::App app{
       "rrbench: an offline benchmark and evaluation toolkit for 6D pose tracking through fast "
       "motion, occlusion and reappearance.\n"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("rrbench ") + RRBENCH_VERSION);
-  app.footer("Run 'rrbench COMMAND --help' for the options of a command.");
+  app.footer(
+      "Run 'rrbench COMMAND --help' for the options of a command.\n"
+      "RRBENCH_PLUGINS=lib1.so:lib2.so loads tracker plugins (docs/custom_tracker.md).");
 
   rrbench::tools::Action run;
   rrbench::tools::AddGenerateCommand(app, run);

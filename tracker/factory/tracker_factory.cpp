@@ -5,6 +5,7 @@
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 #include "tracker/baselines/poseonly_tracker.h"
+#include "tracker/factory/tracker_registry.h"
 #include "tracker/rrtrack/rrtrack_tracker.h"
 
 namespace rrbench {
@@ -24,7 +25,11 @@ nlohmann::json WithoutType(const nlohmann::json& config) {
 
 }  // namespace
 
-std::vector<std::string> TrackerFactory::KnownTypes() { return {"poseonly", "rrtrack"}; }
+std::vector<std::string> TrackerFactory::KnownTypes() {
+  std::vector<std::string> types = {"poseonly", "rrtrack"};
+  for (const std::string& name : TrackerRegistry::Global().Names()) types.push_back(name);
+  return types;
+}
 
 TrackerFactory::TrackerFactory(const nlohmann::json& config, const std::string& source,
                                std::filesystem::path cache_dir)
@@ -37,6 +42,9 @@ TrackerFactory::TrackerFactory(const nlohmann::json& config, const std::string& 
     resolved_ = PoseOnlyOptions::FromJson(WithoutType(config), source).ToJson();
   } else if (type_ == "rrtrack") {
     resolved_ = RRTrackOptions::FromJson(WithoutType(config), source).ToJson();
+  } else if (const TrackerType* external = TrackerRegistry::Global().Find(type_)) {
+    resolved_ = external->resolve(WithoutType(config), source);
+    if (!resolved_.is_object()) throw InputError(source, type_, "resolve to return a JSON object of options");
   } else {
     throw InputError(source, "type", "one of: " + JoinedTypes() + " (got \"" + type_ + "\")");
   }
@@ -44,6 +52,7 @@ TrackerFactory::TrackerFactory(const nlohmann::json& config, const std::string& 
 }
 
 std::shared_ptr<const ViewpointModel> TrackerFactory::ViewpointModelFor(const ObjectModel& object) const {
+  if (!resolved_.contains("viewpoint_model")) return nullptr;  // a tracker from outside without one
   const ViewpointModelOptions options =
       ViewpointModelOptions::FromJson(resolved_.at("viewpoint_model"), "resolved: viewpoint_model");
   char hash[17];
@@ -73,6 +82,9 @@ std::unique_ptr<Tracker> TrackerFactory::Make(const ObjectModel& object, const T
     std::shared_ptr<const TemplateBank> bank;
     if (options.use_recovery) bank = OfflineBankFor(object, init.frame.intrinsics);
     return std::make_unique<RRTrackTracker>(object, init, options, ViewpointModelFor(object), bank);
+  }
+  if (const TrackerType* external = TrackerRegistry::Global().Find(type_)) {
+    return external->make(object, init, WithoutType(resolved_));
   }
   throw InputError("", "type", "one of: " + JoinedTypes());
 }

@@ -24,14 +24,15 @@ class TrackerFactory {
   TrackerFactory(const nlohmann::json& config, const std::string& source,
                  std::filesystem::path cache_dir = {});
 
-  /// "poseonly", "rrtrack"
+  /// "poseonly", "rrtrack", then the types added to TrackerRegistry::Global() (sorted)
   static std::vector<std::string> KnownTypes();
 
   const std::string& type() const { return type_; }
   /// The config with every option, defaults filled in (what `rrbench track` writes beside results).
   const nlohmann::json& resolved_config() const { return resolved_; }
 
-  /// The viewpoint model of `object` for this config: memoised by object name and mesh hash,
+  /// The viewpoint model of `object` for this config (nullptr for a tracker type from outside
+  /// whose resolved config has no "viewpoint_model"): memoised by object name and mesh hash,
   /// loaded from or written to `cache_dir`/<name>_<hash>.vpm when cache_dir is set.
   std::shared_ptr<const ViewpointModel> ViewpointModelFor(const ObjectModel& object) const;
 
