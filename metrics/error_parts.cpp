@@ -35,15 +35,9 @@ fs::path FrameErrorPartsDir(const fs::path& out_dir, const std::string& signatur
 }
 
 std::vector<size_t> ShardEpisodes(const GroundTruth& truth, const Shard& shard) {
-  shard.Check();
   std::vector<double> costs;
   for (const GtEpisode& episode : truth.episodes) costs.push_back(static_cast<double>(episode.frames.size()));
-  const std::vector<int> shard_of = AssignShards(costs, shard.count);
-  std::vector<size_t> mine;
-  for (size_t i = 0; i < shard_of.size(); ++i) {
-    if (shard_of[i] == shard.index) mine.push_back(i);
-  }
-  return mine;
+  return UnitsOfShard(costs, shard);
 }
 
 ErrorShardReport ComputeFrameErrorShard(const GroundTruth& truth, const std::map<int, ObjectModel>& models,

@@ -257,19 +257,14 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   }
   if (options.merge) return MergeEpisodeParts(options, jobs, factory, bench);
   // This run's episodes: all of them, or this shard's less those already complete.
-  std::vector<size_t> todo;
-  {
-    std::vector<double> costs;
-    for (const EpisodeJob& job : jobs) costs.push_back(job.frames);
-    const std::vector<int> shard_of = AssignShards(costs, shard.count);
-    for (size_t i = 0; i < jobs.size(); ++i) {
-      if (shard_of[i] != shard.index) continue;
-      if (sharded && std::filesystem::exists(EpisodePartPath(out, jobs[i]))) continue;
-      todo.push_back(i);
-    }
+  std::vector<double> costs;
+  for (const EpisodeJob& job : jobs) costs.push_back(job.frames);
+  std::vector<size_t> pending;
+  for (size_t i : UnitsOfShard(costs, shard)) {
+    if (!(sharded && std::filesystem::exists(EpisodePartPath(out, jobs[i])))) pending.push_back(i);
   }
   std::map<int, ObjectModel> objects;
-  for (size_t index : todo) {
+  for (size_t index : pending) {
     const EpisodeInfo& episode = jobs[index].episode;
     if (objects.count(episode.obj_id)) continue;
     const auto model_info = model_infos.find(episode.obj_id);
@@ -290,7 +285,7 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   for (const auto& [obj_id, object] : objects) factory.ViewpointModelFor(object);
 
   int64_t frames_total = 0;
-  for (size_t index : todo) frames_total += jobs[index].frames;
+  for (size_t index : pending) frames_total += jobs[index].frames;
   std::atomic<int64_t> frames_done{0};
   std::atomic<size_t> next{0};
   std::vector<std::vector<FrameResult>> per_episode(jobs.size());
@@ -298,35 +293,35 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   std::exception_ptr error;
   std::atomic<int> workers_finished{0};
   auto worker = [&] {
-    for (size_t slot = next++; slot < todo.size(); slot = next++) {
-      const size_t index = todo[slot];
+    for (size_t slot = next++; slot < pending.size(); slot = next++) {
+      const size_t index = pending[slot];
       try {
         per_episode[index] = TrackEpisode(jobs[index], objects.at(jobs[index].episode.obj_id), factory, frames_done);
         if (sharded) WriteEpisodePart(per_episode[index], EpisodePartPath(out, jobs[index]));
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
-        next = todo.size();
+        next = pending.size();
       }
     }
     ++workers_finished;
   };
   ProgressBar bar("track " + factory.type());
   std::vector<std::thread> threads;
-  const int thread_count = std::min<int>(options.jobs, std::max<size_t>(todo.size(), 1));
+  const int thread_count = std::min<int>(options.jobs, std::max<size_t>(pending.size(), 1));
   for (int t = 0; t < thread_count; ++t) threads.emplace_back(worker);
   while (workers_finished.load() < thread_count) {
-    bar.Update(frames_done.load(), frames_total, std::to_string(todo.size()) + " episodes");
+    bar.Update(frames_done.load(), frames_total, std::to_string(pending.size()) + " episodes");
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   for (std::thread& thread : threads) thread.join();
-  bar.Update(frames_done.load(), frames_total, std::to_string(todo.size()) + " episodes");
+  bar.Update(frames_done.load(), frames_total, std::to_string(pending.size()) + " episodes");
   bar.Finish();
   if (error) std::rethrow_exception(error);
   if (sharded) {
     TrackSummary summary;
-    summary.episodes = static_cast<int>(todo.size());
-    std::cerr << "rrbench: shard " << shard.ToString() << " tracked " << todo.size() << " episodes with "
+    summary.episodes = static_cast<int>(pending.size());
+    std::cerr << "rrbench: shard " << shard.ToString() << " tracked " << pending.size() << " episodes with "
               << factory.type() << " into " << (out / "episodes").string()
               << "; after every shard: rrbench track ... --merge\n";
     return summary;

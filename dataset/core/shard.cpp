@@ -57,4 +57,14 @@ std::vector<int> AssignShards(const std::vector<double>& costs, int count) {
   return shard_of;
 }
 
+std::vector<size_t> UnitsOfShard(const std::vector<double>& costs, const Shard& shard) {
+  shard.Check();
+  const std::vector<int> shard_of = AssignShards(costs, shard.count);
+  std::vector<size_t> mine;
+  for (size_t i = 0; i < shard_of.size(); ++i) {
+    if (shard_of[i] == shard.index) mine.push_back(i);
+  }
+  return mine;
+}
+
 }  // namespace rrbench

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -26,5 +27,8 @@ Shard ParseShard(const std::string& text, const std::string& where = "");
 /// the same partition on its own. Returns the shard of each unit. Precondition: count >= 1,
 /// costs >= 0.
 std::vector<int> AssignShards(const std::vector<double>& costs, int count);
+
+/// The units AssignShards gives `shard` (checked), ascending: what one shard's process does.
+std::vector<size_t> UnitsOfShard(const std::vector<double>& costs, const Shard& shard);
 
 }  // namespace rrbench

@@ -294,14 +294,10 @@ AssetLibrary PresetAssets(const Preset& preset, const GenerateOptions& options) 
 
 /// The planned videos of shard `shard` (AssignShards over RenderCost), in scene order.
 std::vector<PlannedVideo> ShardOf(std::vector<PlannedVideo> videos, const Shard& shard) {
-  shard.Check();
   std::vector<double> costs;
   for (const PlannedVideo& video : videos) costs.push_back(RenderCost(video.build.description));
-  const std::vector<int> shard_of = AssignShards(costs, shard.count);
   std::vector<PlannedVideo> mine;
-  for (size_t i = 0; i < videos.size(); ++i) {
-    if (shard_of[i] == shard.index) mine.push_back(std::move(videos[i]));
-  }
+  for (size_t i : UnitsOfShard(costs, shard)) mine.push_back(std::move(videos[i]));
   return mine;
 }
 

@@ -1055,8 +1055,8 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   RecoveryAttempt attempt;
   ++recovering_frames_;
   if (options_.local_hypothesis) TryLocalHypothesis(frame, attempt, result);
-  // The detector first; the segmenter's blob search and retrieval when it finds nothing (no
-  // view yet, or none like the target's present aspect).
+  // Depth proposals and the detector first; the segmenter's blob search and retrieval when they
+  // find nothing (no depth or view yet, or nothing like the target's present aspect).
   const bool detector_used = detector_ && detector_->view_count() > 0;
   const size_t regions_before = attempt.regions.size();
   const bool depth_used = options_.use_depth_proposals && !frame.depth.empty();
