@@ -48,6 +48,8 @@ AccuracyScores ScoreFrames(const std::vector<const FrameErrorRecord*>& frames, c
   scores.adds_ar = RecallAt(adds, options.threshold_fraction);
   scores.add_auc_absolute = Auc(add_mm, absolute_threshold_mm, options.auc_method);
   scores.adds_auc_absolute = Auc(adds_mm, absolute_threshold_mm, options.auc_method);
+  scores.add_auc_ycbv = Auc(add_mm, 1000.0 * kYcbvAucThresholdM, AucMethod::kVocap);
+  scores.adds_auc_ycbv = Auc(adds_mm, 1000.0 * kYcbvAucThresholdM, AucMethod::kVocap);
   return scores;
 }
 
@@ -102,6 +104,8 @@ MethodScores ComputeScores(const std::string& method, const std::vector<FrameErr
       scores.mean.adds_ar += family_scores.adds_ar;
       scores.mean.add_auc_absolute += family_scores.add_auc_absolute;
       scores.mean.adds_auc_absolute += family_scores.adds_auc_absolute;
+      scores.mean.add_auc_ycbv += family_scores.add_auc_ycbv;
+      scores.mean.adds_auc_ycbv += family_scores.adds_auc_ycbv;
     }
     const auto all = all_by_family.find(family);
     if (all != all_by_family.end()) {
@@ -115,7 +119,8 @@ MethodScores ComputeScores(const std::string& method, const std::vector<FrameErr
   }
   if (scored_families > 0) {
     for (double* value : {&scores.mean.add_auc, &scores.mean.add_ar, &scores.mean.adds_auc, &scores.mean.adds_ar,
-                          &scores.mean.add_auc_absolute, &scores.mean.adds_auc_absolute}) {
+                          &scores.mean.add_auc_absolute, &scores.mean.adds_auc_absolute, &scores.mean.add_auc_ycbv,
+                          &scores.mean.adds_auc_ycbv}) {
       *value /= scored_families;
     }
   }

@@ -34,7 +34,15 @@ struct AccuracyScores {
   double adds_ar = 0.0;
   double add_auc_absolute = 0.0;   ///< AUC of ADD in metres up to absolute_threshold
   double adds_auc_absolute = 0.0;
+  /// The YCB-Video toolbox's numbers (evaluate_poses_keyframe.m), whatever the options: VOCap of
+  /// the errors in metres up to an absolute kYcbvAucThresholdM = 0.1 m, the "ADD-S AUC" that
+  /// PoseCNN-lineage papers report.
+  double add_auc_ycbv = 0.0;
+  double adds_auc_ycbv = 0.0;
 };
+
+/// The YCB-Video toolbox's AUC limit: 0.1 m, absolute (not a share of the diameter).
+constexpr double kYcbvAucThresholdM = 0.1;
 
 /// Frames tracked per second of tracker wall time: frames with a known time / their total time.
 struct FpsScore {

@@ -38,14 +38,17 @@ std::string Signature::Hex() const {
 
 std::string FrameErrorSignature(const std::vector<fs::path>& result_files, const fs::path& bench_dir,
                                 const GroundTruth& truth, const ErrorOptions& errors,
-                                const ModelPointOptions& model_points) {
+                                const ModelPointOptions& model_points, const fs::path& annotation_dir,
+                                const fs::path& targets_file) {
+  const fs::path annotation = annotation_dir.empty() ? bench_dir : annotation_dir;
   Signature signature;
   signature.Add(kFrameErrorsVersion);
   signature.AddNumber(errors.point_threshold_fraction);
   signature.AddNumber(model_points.max_points);
   signature.AddNumber(static_cast<double>(model_points.seed));
   for (const fs::path& file : result_files) signature.AddFile(file);
-  signature.AddFile(bench_dir / "benchmark.json");
+  signature.AddFile(annotation / "benchmark.json");
+  if (!targets_file.empty()) signature.AddFile(targets_file);
   std::set<std::pair<std::string, int>> scenes;
   std::set<int> objects;
   for (const GtEpisode& episode : truth.episodes) {
@@ -56,7 +59,7 @@ std::string FrameErrorSignature(const std::vector<fs::path>& result_files, const
     const fs::path scene_dir = SceneDir(bench_dir, family, scene_id);
     for (const char* file : {"scene_gt.json", "scene_gt_info.json", "episodes.json"}) {
       signature.Add(family + "/" + std::to_string(scene_id));
-      signature.AddFile(scene_dir / file);
+      signature.AddFile((std::string(file) == "scene_gt.json" ? scene_dir : SceneDir(annotation, family, scene_id)) / file);
     }
   }
   const fs::path models_dir = bench_dir / "models";

@@ -30,10 +30,14 @@ constexpr const char* kFrameErrorsVersion = "rrbench-frame-errors/2";
 /// The signature of one method's frame errors: kFrameErrorsVersion, the error and model-point
 /// options, the content of every results file, and the benchmark files the errors depend on
 /// (benchmark.json; scene_gt, scene_gt_info and episodes.json of each scene with an episode;
-/// models_info.json and each tracked object's PLY).
+/// models_info.json and each tracked object's PLY). benchmark.json, scene_gt_info and
+/// episodes.json are read from `annotation_dir` when it is not empty (GroundTruthSources); a target
+/// list `targets_file`, when not empty, enters too.
 std::string FrameErrorSignature(const std::vector<std::filesystem::path>& result_files,
                                 const std::filesystem::path& bench_dir, const GroundTruth& truth,
-                                const ErrorOptions& errors, const ModelPointOptions& model_points);
+                                const ErrorOptions& errors, const ModelPointOptions& model_points,
+                                const std::filesystem::path& annotation_dir = {},
+                                const std::filesystem::path& targets_file = {});
 
 /// `out_dir`/frame_errors.<signature>.csv.
 std::filesystem::path FrameErrorCachePath(const std::filesystem::path& out_dir, const std::string& signature);

@@ -23,13 +23,17 @@ void EvalOptions::Check() const {
 
 EvalOutput Evaluate(const EvalOptions& options) {
   options.Check();
-  const GroundTruth truth = LoadGroundTruth(options.bench_dir);
+  GroundTruthSources sources;
+  sources.annotation_dir = options.annotation_dir;
+  sources.targets_file = options.targets_file;
+  const GroundTruth truth = LoadGroundTruth(options.bench_dir, sources);
   const MethodResults loaded = LoadResults(options.results_path, options.method);
   const std::string source = options.results_path.string();
   const MatchedResults matched = MatchResults(loaded.results, truth, source);
 
   const std::string signature =
-      FrameErrorSignature(loaded.files, options.bench_dir, truth, options.errors, options.model_points);
+      FrameErrorSignature(loaded.files, options.bench_dir, truth, options.errors, options.model_points,
+                          options.annotation_dir, options.targets_file);
   EvalOutput output;
   output.frame_errors_path = FrameErrorCachePath(options.out_dir, signature);
   const auto compute = [&] {
@@ -66,6 +70,9 @@ EvalOutput Evaluate(const EvalOptions& options) {
   output.scores_json["diagnostics"] = {{"results_read", loaded.results.size()},
                                        {"results_rotations_projected", results_projected},
                                        {"gt_rotations_projected", truth.rotations_projected},
+                                       {"targets", options.targets_file.empty() ? nlohmann::ordered_json(nullptr)
+                                                                                : nlohmann::ordered_json(options.targets_file.string())},
+                                       {"episode_images_outside_targets", truth.images_outside_targets},
                                        {"results_matched", matched.by_frame.size()},
                                        {"results_outside_episodes", matched.unmatched},
                                        {"episode_images", records.size()},
@@ -77,6 +84,8 @@ EvalOutput Evaluate(const EvalOptions& options) {
 
   WriteScoringContext(truth, options.out_dir / "scoring_context.json");
   nlohmann::ordered_json config = {{"bench", options.bench_dir.string()},
+                                   {"annotation", options.annotation_dir.empty() ? options.bench_dir.string()
+                                                                                 : options.annotation_dir.string()},
                                    {"results", options.results_path.string()},
                                    {"out", options.out_dir.string()},
                                    {"method", loaded.method},

@@ -22,6 +22,11 @@ struct EvalOptions {
   ModelPointOptions model_points;
   ScoreOptions scores;
   bool use_cache = true;               ///< reuse frame errors cached under the same signature
+  /// The annotation (benchmark.json, episodes.json, scene_gt_info.json) when it is not in
+  /// bench_dir: a plain BOP dataset's derived annotation; "" = bench_dir.
+  std::filesystem::path annotation_dir;
+  /// A BOP target list restricting the evaluated images (GroundTruthSources); "" = none.
+  std::filesystem::path targets_file;
   void Check() const;                  ///< throws InputError for a bad option
 };
 

@@ -1,6 +1,7 @@
 #include "metrics/ground_truth.h"
 
 #include "dataset/bop/bop_scene.h"
+#include "dataset/bop/bop_targets.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 
@@ -14,22 +15,32 @@ fs::path SceneDir(const fs::path& bench_dir, const std::string& family, int scen
   return bench_dir / family / name;
 }
 
-GroundTruth LoadGroundTruth(const fs::path& bench_dir) {
-  const BenchmarkInfo benchmark = ReadBenchmarkInfo(bench_dir);
+GroundTruth LoadGroundTruth(const fs::path& bench_dir, const GroundTruthSources& sources) {
+  const fs::path annotation_dir = sources.annotation_dir.empty() ? bench_dir : sources.annotation_dir;
+  const BenchmarkInfo benchmark = ReadBenchmarkInfo(annotation_dir);
+  const std::optional<BopTargets> targets =
+      sources.targets_file.empty() ? std::nullopt : std::optional<BopTargets>(ReadBopTargets(sources.targets_file));
   GroundTruth truth;
   truth.objects = benchmark.objects;
   for (const FamilyInfo& family : benchmark.families) {
     truth.families.push_back(family.name);
     for (int scene_id : family.scene_ids) {
       const fs::path scene_dir = SceneDir(bench_dir, family.name, scene_id);
-      const BopScene scene = ReadBopScene(scene_dir);
+      const fs::path annotation_scene_dir = SceneDir(annotation_dir, family.name, scene_id);
+      BopScene scene = ReadBopScene(scene_dir);
       truth.rotations_projected += scene.rotations_projected;
+      if (annotation_scene_dir != scene_dir) {
+        std::error_code error;
+        const fs::path info_path = annotation_scene_dir / "scene_gt_info.json";
+        scene.gt_info = fs::exists(info_path, error) ? ReadGtInfoJson(info_path, scene.gt)
+                                                     : std::map<int, std::vector<GtInfo>>{};
+      }
       if (scene.gt_info.empty()) {
-        throw InputError((scene_dir / "scene_gt_info.json").string(), "",
+        throw InputError((annotation_scene_dir / "scene_gt_info.json").string(), "",
                          "a scene_gt_info.json with visib_fract (it decides the evaluated frames)");
       }
-      const SceneEpisodes episodes = ReadSceneEpisodes(scene_dir);
-      const std::string episodes_file = (scene_dir / "episodes.json").string();
+      const SceneEpisodes episodes = ReadSceneEpisodes(annotation_scene_dir);
+      const std::string episodes_file = (annotation_scene_dir / "episodes.json").string();
       for (const EpisodeInfo& info : episodes.episodes) {
         const std::string field = "episodes[episode_id " + std::to_string(info.episode_id) + "]";
         if (!truth.objects.count(info.obj_id)) {
@@ -43,6 +54,10 @@ GroundTruth LoadGroundTruth(const fs::path& bench_dir) {
         for (int im_id = info.first_image; im_id <= info.last_image; ++im_id) {
           const auto gt = scene.gt.find(im_id);
           if (gt == scene.gt.end()) continue;
+          if (targets && !targets->Contains(scene_id, im_id, info.obj_id)) {
+            ++truth.images_outside_targets;
+            continue;
+          }
           if (info.gt_index >= static_cast<int>(gt->second.size()) ||
               gt->second[info.gt_index].obj_id != info.obj_id) {
             throw InputError(episodes_file, field,
@@ -52,7 +67,7 @@ GroundTruth LoadGroundTruth(const fs::path& bench_dir) {
           }
           const auto gt_info = scene.gt_info.find(im_id);
           if (gt_info == scene.gt_info.end() || info.gt_index >= static_cast<int>(gt_info->second.size())) {
-            throw InputError((scene_dir / "scene_gt_info.json").string(), std::to_string(im_id),
+            throw InputError((annotation_scene_dir / "scene_gt_info.json").string(), std::to_string(im_id),
                              "an entry for gt index " + std::to_string(info.gt_index));
           }
           const GtInfo& visibility = gt_info->second[info.gt_index];

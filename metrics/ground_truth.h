@@ -52,16 +52,31 @@ struct GroundTruth {
   /// Near-rotations of the scenes' scene_gt.json and scene_camera.json projected onto the nearest
   /// rotation when read (BopScene::rotations_projected, summed).
   int rotations_projected = 0;
+  /// Episode images left out because the target list does not name them (0 without a list).
+  int images_outside_targets = 0;
 };
 
 /// `bench_dir`/<family>/<scene_id, 6 digits>: the folder of one scene.
 std::filesystem::path SceneDir(const std::filesystem::path& bench_dir, const std::string& family, int scene_id);
 
+/// Where LoadGroundTruth finds the annotation of a benchmark's data.
+struct GroundTruthSources {
+  /// benchmark.json, and per scene episodes.json and scene_gt_info.json, are read from here
+  /// (same layout as the benchmark); "" = the benchmark folder itself. A plain BOP dataset's
+  /// derived annotation (dataset/annotation/split_annotation.h) lives in a folder of its own.
+  std::filesystem::path annotation_dir;
+  /// A BOP target list (test_targets_bop19.json, dataset/bop/bop_targets.h); when set, only the
+  /// episode images it lists for the episode's object keep their ground truth (the others are
+  /// left out as images without a pose: not evaluated, skipped in event windows). "" = none.
+  std::filesystem::path targets_file;
+};
+
 /// Reads benchmark.json and, for every scene of every family, scene_gt.json,
-/// scene_gt_info.json (required: visibility decides the evaluated frames) and episodes.json.
+/// scene_gt_info.json (required: visibility decides the evaluated frames) and episodes.json
+/// (the annotation files from `sources.annotation_dir` when set).
 /// Throws InputError naming the file for a missing file or field, an episode whose object or
 /// gt index is not in scene_gt.json, or an object not listed in benchmark.json's objects.
-GroundTruth LoadGroundTruth(const std::filesystem::path& bench_dir);
+GroundTruth LoadGroundTruth(const std::filesystem::path& bench_dir, const GroundTruthSources& sources = {});
 
 /// The method-independent part of the ground truth that the scoring stage needs (families,
 /// objects, events; not the episodes' poses), written beside the frame errors so that tables can

@@ -20,7 +20,9 @@ nlohmann::ordered_json AccuracyToJson(const AccuracyScores& s) {
           {"adds_auc", Value(s.adds_auc)},
           {"adds_ar", Value(s.adds_ar)},
           {"add_auc_absolute", Value(s.add_auc_absolute)},
-          {"adds_auc_absolute", Value(s.adds_auc_absolute)}};
+          {"adds_auc_absolute", Value(s.adds_auc_absolute)},
+          {"add_auc_ycbv", Value(s.add_auc_ycbv)},
+          {"adds_auc_ycbv", Value(s.adds_auc_ycbv)}};
 }
 
 nlohmann::ordered_json EventsToJson(const EventScores& s) {

@@ -1,6 +1,6 @@
 # The rrbench command line: one binary, one subcommand per file. Uses every room.
 rrbench_declare_room(tools
-  ROOMS dataset/core dataset/bop dataset/render dataset/engine dataset/scenarios dataset/generator
+  ROOMS dataset/core dataset/bop dataset/render dataset/annotation dataset/engine dataset/scenarios dataset/generator
         tracker/core tracker/refine tracker/rrtrack tracker/baselines tracker/factory metrics)
 file(GLOB RRBENCH_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(rrbench ${RRBENCH_TOOLS_SOURCES})

@@ -3,29 +3,58 @@
 #include <iostream>
 #include <memory>
 
+#include "dataset/bop/bop_targets.h"
 #include "dataset/core/atomic_file.h"
 #include "metrics/evaluation.h"
 #include "metrics/tables.h"
+#include "tools/benchmark_source.h"
 #include "tools/command.h"
 
 namespace rrbench::tools {
+namespace {
+
+// The YCB-Video toolbox's AUC (VOCap up to an absolute 0.1 m), which papers on YCB-Video report
+// as "ADD-S AUC": its own lines, so it is never mistaken for the 0.1 d AUC of the tables.
+std::string YcbvLines(const metrics::MethodScores& scores) {
+  char line[256];
+  std::string text = "YCB-Video toolbox AUC (VOCap, absolute 0.1 m, not 0.1 d):\n";
+  std::snprintf(line, sizeof(line), "  MEAN: ADD-S %.1f, ADD %.1f\n", scores.mean.adds_auc_ycbv, scores.mean.add_auc_ycbv);
+  text += line;
+  for (const auto& [obj_id, object] : scores.objects) {
+    const auto name = scores.object_names.find(obj_id);
+    std::snprintf(line, sizeof(line), "  obj %d (%s): ADD-S %.1f, ADD %.1f\n", obj_id,
+                  name == scores.object_names.end() ? "" : name->second.c_str(), object.adds_auc_ycbv,
+                  object.add_auc_ycbv);
+    text += line;
+  }
+  return text;
+}
+
+}  // namespace
 
 void AddEvalCommand(CLI::App& app, Action& run) {
   struct Options {
     metrics::EvalOptions eval;
-    std::string bench, results, out, auc = "exact";
+    std::string bench, results, out, auc = "exact", targets = "auto";
     bool no_cache = false;
     bool json = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand(
       "eval", "Evaluate one method's results: ADD/ADD-S AUC and AR per object, family and MEAN, FPS, recovery events");
-  command->add_option("--bench", options->bench, "benchmark folder (benchmark.json, families, models/)")->required();
+  command->add_option("--bench", options->bench,
+                      "benchmark folder (benchmark.json, families, models/), or a plain BOP dataset or split "
+                      "folder (its episodes derived into OUT/derived, as rrbench track derives them)")
+      ->required();
   command->add_option("--results", options->results,
                       "our per-frame JSONL, a BOP results CSV, a folder holding one, or a folder of "
                       "<scene_id>_<obj_id>/ob_in_cam/<im_id>.txt (FoundationPose)")
       ->required();
   command->add_option("--out", options->out, "output folder (scores.json, frame errors, config)")->required();
+  command->add_option("--targets", options->targets,
+                      "BOP target list restricting the evaluated images: a test_targets_bop19.json, 'auto' (the "
+                      "one beside the split folders, when there is one) or 'none'")
+      ->capture_default_str();
   command->add_option("--method", options->eval.method, "name in tables (default: from the results' file name)");
   command->add_option("--visib-threshold", options->eval.scores.visib_threshold,
                       "evaluated frames: visib_fract >= this")
@@ -55,7 +84,8 @@ void AddEvalCommand(CLI::App& app, Action& run) {
   command->add_flag("--json", options->json, "print scores.json instead of the Markdown summary");
   command->footer(
       "Writes OUT/scores.json, OUT/frame_errors.<signature>.csv (reused while the inputs and error\n"
-      "options are unchanged), OUT/scoring_context.json and OUT/eval_config.json.\n"
+      "options are unchanged), OUT/scoring_context.json and OUT/eval_config.json; for a plain BOP\n"
+      "split also OUT/derived (episodes, events, visibility: docs/real_data.md).\n"
       "Examples:\n"
       "  rrbench eval --bench out/mini --results out/track/rrtrack/results.jsonl --out out/eval/rrtrack\n"
       "  rrbench eval --bench out/mini --results fp_debug/ --method FoundationPose --out out/eval/fp\n"
@@ -63,10 +93,20 @@ void AddEvalCommand(CLI::App& app, Action& run) {
   command->callback([&run, options] {
     run = [options] {
       metrics::EvalOptions eval = options->eval;
-      eval.bench_dir = options->bench;
       eval.results_path = options->results;
       eval.out_dir = options->out;
       EnsureWritableFolder(eval.out_dir);
+      const BenchmarkSource source = OpenDerivingBenchmark(options->bench, eval.out_dir / "derived");
+      eval.bench_dir = source.data_dir;
+      if (source.derived) eval.annotation_dir = source.annotation_dir;
+      if (options->targets == "auto") {
+        eval.targets_file = FindBopTargetsFile(source.data_dir);
+      } else if (options->targets != "none") {
+        eval.targets_file = options->targets;
+      }
+      if (!eval.targets_file.empty()) {
+        std::cerr << "rrbench: evaluating only the images of the target list " << eval.targets_file.string() << "\n";
+      }
       eval.scores.auc_method = metrics::ParseAucMethod(options->auc, "--auc");
       eval.use_cache = !options->no_cache;
       const metrics::EvalOutput output = metrics::Evaluate(eval);
@@ -80,6 +120,7 @@ void AddEvalCommand(CLI::App& app, Action& run) {
                 << metrics::ToMarkdown(metrics::RecoveryFunnelTable(output.scores.method, output.funnel,
                                                                     output.scores.families))
                 << '\n'
+                << YcbvLines(output.scores)
                 << "rotations projected onto the nearest rotation: "
                 << output.scores_json["diagnostics"]["results_rotations_projected"].get<int>() << " of the results, "
                 << output.scores_json["diagnostics"]["gt_rotations_projected"].get<int>() << " of the ground truth\n"

@@ -21,6 +21,7 @@
 #include "dataset/core/json_io.h"
 #include "dataset/core/mesh_io.h"
 #include "dataset/bop/results_io.h"
+#include "tools/benchmark_source.h"
 #include "tools/command.h"
 #include "tools/progress_bar.h"
 #include "tools/track_runner.h"
@@ -33,6 +34,7 @@ using Clock = std::chrono::steady_clock;
 
 struct EpisodeJob {
   std::filesystem::path scene_dir;
+  std::filesystem::path annotation_scene_dir;  ///< where the first-frame visible mask is
   int scene_id = 0;
   EpisodeInfo episode;
   int frames = 0;
@@ -63,7 +65,8 @@ std::vector<FrameResult> TrackEpisode(const EpisodeJob& job, const ObjectModel& 
   TrackerInit init;
   init.frame = ReadFrame(job.scene_dir, scene, episode.first_image);
   init.cam_from_obj = gt->second[episode.gt_index].cam_from_obj;
-  init.visible_mask = ReadMask(job.scene_dir, episode.first_image, episode.gt_index, true, &init.frame.intrinsics);
+  init.visible_mask =
+      ReadMask(job.annotation_scene_dir, episode.first_image, episode.gt_index, true, &init.frame.intrinsics);
 
   std::vector<FrameResult> results;
   const Clock::time_point start = Clock::now();
@@ -136,17 +139,19 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   const std::filesystem::path cache = options.cache.empty() ? out / "viewpoint_models" : std::filesystem::path(options.cache);
   const TrackerFactory factory(config, source, cache);
 
-  const std::filesystem::path bench = options.bench;
-  const BenchmarkInfo info = ReadBenchmarkInfo(bench);
+  const BenchmarkSource source = OpenDerivingBenchmark(options.bench, out / "derived");
+  const std::filesystem::path bench = source.data_dir;
+  const BenchmarkInfo info = ReadBenchmarkInfo(source.annotation_dir);
   const std::map<int, ModelInfo> model_infos = ReadModelsInfo(bench / "models");
   std::vector<EpisodeJob> jobs;
   std::map<int, ObjectModel> objects;
   for (const FamilyInfo& family : info.families) {
     for (int scene_id : family.scene_ids) {
       const std::filesystem::path scene_dir = bench / family.name / SceneFolderName(scene_id);
-      const SceneEpisodes episodes = ReadSceneEpisodes(scene_dir);
+      const std::filesystem::path annotation_scene_dir = source.annotation_dir / family.name / SceneFolderName(scene_id);
+      const SceneEpisodes episodes = ReadSceneEpisodes(annotation_scene_dir);
       for (const EpisodeInfo& episode : episodes.episodes) {
-        jobs.push_back({scene_dir, scene_id, episode, episode.last_image - episode.first_image + 1});
+        jobs.push_back({scene_dir, annotation_scene_dir, scene_id, episode, episode.last_image - episode.first_image + 1});
         if (!objects.count(episode.obj_id)) {
           const auto model_info = model_infos.find(episode.obj_id);
           if (model_info == model_infos.end()) {
@@ -221,6 +226,8 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   nlohmann::json resolved = factory.resolved_config();
   WriteJsonFile({{"tracker", resolved},
                  {"bench", std::filesystem::absolute(bench).string()},
+                 {"annotation", source.derived ? std::filesystem::absolute(source.annotation_dir).string()
+                                               : std::filesystem::absolute(bench).string()},
                  {"jobs", options.jobs},
                  {"episodes", jobs.size()},
                  {"frames", results.size()}},
@@ -240,7 +247,10 @@ void AddTrackCommand(CLI::App& app, Action& run) {
   auto options = std::make_shared<TrackOptions>();
   CLI::App* command = app.add_subcommand(
       "track", "Run a tracker over every episode of a benchmark and write its results");
-  command->add_option("--bench", options->bench, "benchmark folder (rrbench generate --out)")->required();
+  command->add_option("--bench", options->bench,
+                      "benchmark folder (rrbench generate --out), or a plain BOP dataset or split folder "
+                      "(its episodes derived into OUT/derived)")
+      ->required();
   command->add_option("--tracker", options->tracker,
                       "tracker type: " + [] {
                         std::string joined;
@@ -259,7 +269,10 @@ void AddTrackCommand(CLI::App& app, Action& run) {
       "  rrbench track --bench out/mini --tracker poseonly --out out/mini_poseonly\n"
       "  rrbench track --bench out/mini --tracker poseonly --config my_refiner.json --out out/r --jobs 2\n"
       "Writes OUT/results.jsonl (per frame: pose, state, score, per-module ms, signals),\n"
-      "OUT/results_bop.csv (BOP results format) and OUT/config.json (the resolved config).");
+      "OUT/results_bop.csv (BOP results format) and OUT/config.json (the resolved config).\n"
+      "A plain BOP split (scene folders with scene_camera.json and scene_gt.json, models/ beside\n"
+      "the split) gets its episodes, events, visibility and first-frame masks derived into\n"
+      "OUT/derived (docs/real_data.md); `rrbench eval --bench` the same split derives the same.");
   command->callback([&run, options] {
     run = [options] {
       return TrackBenchmark(*options).frames >= 0 ? 0 : 1;

@@ -165,6 +165,61 @@ fs::path BopImagePath(const fs::path& scene_dir, const std::string& kind, int im
   return scene_dir / kind / (std::string(name) + extension);
 }
 
+std::map<int, std::vector<GtInfo>> ReadGtInfoJson(const fs::path& info_path,
+                                                  const std::map<int, std::vector<GtPose>>& gt) {
+  std::map<int, std::vector<GtInfo>> gt_info;
+  const nlohmann::json infos = ReadJsonFile(info_path);
+  const JsonReader info_root(infos, info_path.string());
+  info_root.ExpectObject();
+  for (const auto& item : infos.items()) {
+    const int image_id = ParseImageId(item.key(), info_path.string());
+    const JsonReader list = info_root[item.key()];
+    const auto gt_it = gt.find(image_id);
+    const size_t expected = gt_it == gt.end() ? 0 : gt_it->second.size();
+    if (list.Size() != expected) {
+      list.Fail("expected " + std::to_string(expected) + " entries, one per scene_gt.json entry");
+    }
+    std::vector<GtInfo>& entries = gt_info[image_id];
+    for (size_t i = 0; i < list.Size(); ++i) {
+      const JsonReader entry = list[i];
+      GtInfo info;
+      const std::vector<double> bbox_obj = entry["bbox_obj"].Numbers(4);
+      const std::vector<double> bbox_visib = entry["bbox_visib"].Numbers(4);
+      for (int k = 0; k < 4; ++k) {
+        info.bbox_obj[k] = static_cast<int>(bbox_obj[k]);
+        info.bbox_visib[k] = static_cast<int>(bbox_visib[k]);
+      }
+      info.px_count_all = entry["px_count_all"].Int();
+      info.px_count_valid = entry["px_count_valid"].Int();
+      info.px_count_visib = entry["px_count_visib"].Int();
+      info.visib_fract = entry["visib_fract"].Number();
+      info.extra = UnknownMembers(entry.value(), {"bbox_obj", "bbox_visib", "px_count_all", "px_count_valid",
+                                                  "px_count_visib", "visib_fract"});
+      entries.push_back(info);
+    }
+  }
+  return gt_info;
+}
+
+void WriteGtInfoJson(const std::map<int, std::vector<GtInfo>>& gt_info, const fs::path& info_path) {
+  std::map<int, nlohmann::json> infos;
+  for (const auto& [image_id, entries] : gt_info) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const GtInfo& info : entries) {
+      nlohmann::json entry = info.extra;
+      entry["bbox_obj"] = info.bbox_obj;
+      entry["bbox_visib"] = info.bbox_visib;
+      entry["px_count_all"] = info.px_count_all;
+      entry["px_count_valid"] = info.px_count_valid;
+      entry["px_count_visib"] = info.px_count_visib;
+      entry["visib_fract"] = info.visib_fract;
+      list.push_back(entry);
+    }
+    infos[image_id] = list;
+  }
+  WritePerImageJson(infos, info_path);
+}
+
 BopScene ReadBopScene(const fs::path& scene_dir) {
   BopScene scene;
   const fs::path camera_path = scene_dir / "scene_camera.json";
@@ -239,38 +294,7 @@ BopScene ReadBopScene(const fs::path& scene_dir) {
 
   const fs::path info_path = scene_dir / "scene_gt_info.json";
   std::error_code error;
-  if (fs::exists(info_path, error)) {
-    const nlohmann::json infos = ReadJsonFile(info_path);
-    const JsonReader info_root(infos, info_path.string());
-    info_root.ExpectObject();
-    for (const auto& item : infos.items()) {
-      const int image_id = ParseImageId(item.key(), info_path.string());
-      const JsonReader list = info_root[item.key()];
-      const auto gt_it = scene.gt.find(image_id);
-      const size_t expected = gt_it == scene.gt.end() ? 0 : gt_it->second.size();
-      if (list.Size() != expected) {
-        list.Fail("expected " + std::to_string(expected) + " entries, one per scene_gt.json entry");
-      }
-      std::vector<GtInfo>& entries = scene.gt_info[image_id];
-      for (size_t i = 0; i < list.Size(); ++i) {
-        const JsonReader entry = list[i];
-        GtInfo info;
-        const std::vector<double> bbox_obj = entry["bbox_obj"].Numbers(4);
-        const std::vector<double> bbox_visib = entry["bbox_visib"].Numbers(4);
-        for (int k = 0; k < 4; ++k) {
-          info.bbox_obj[k] = static_cast<int>(bbox_obj[k]);
-          info.bbox_visib[k] = static_cast<int>(bbox_visib[k]);
-        }
-        info.px_count_all = entry["px_count_all"].Int();
-        info.px_count_valid = entry["px_count_valid"].Int();
-        info.px_count_visib = entry["px_count_visib"].Int();
-        info.visib_fract = entry["visib_fract"].Number();
-        info.extra = UnknownMembers(entry.value(), {"bbox_obj", "bbox_visib", "px_count_all", "px_count_valid",
-                                           "px_count_visib", "visib_fract"});
-        entries.push_back(info);
-      }
-    }
-  }
+  if (fs::exists(info_path, error)) scene.gt_info = ReadGtInfoJson(info_path, scene.gt);
   return scene;
 }
 
@@ -305,28 +329,19 @@ void WriteBopSceneJson(const BopScene& scene, const fs::path& scene_dir) {
   }
   WritePerImageJson(cameras, scene_dir / "scene_camera.json");
   WritePerImageJson(gts, scene_dir / "scene_gt.json");
-  if (!scene.gt_info.empty()) {
-    std::map<int, nlohmann::json> infos;
-    for (const auto& [image_id, entries] : scene.gt_info) {
-      nlohmann::json list = nlohmann::json::array();
-      for (const GtInfo& info : entries) {
-        nlohmann::json entry = info.extra;
-        entry["bbox_obj"] = info.bbox_obj;
-        entry["bbox_visib"] = info.bbox_visib;
-        entry["px_count_all"] = info.px_count_all;
-        entry["px_count_valid"] = info.px_count_valid;
-        entry["px_count_visib"] = info.px_count_visib;
-        entry["visib_fract"] = info.visib_fract;
-        list.push_back(entry);
-      }
-      infos[image_id] = list;
-    }
-    WritePerImageJson(infos, scene_dir / "scene_gt_info.json");
-  }
+  if (!scene.gt_info.empty()) WriteGtInfoJson(scene.gt_info, scene_dir / "scene_gt_info.json");
 }
 
 cv::Mat ReadRgb(const fs::path& scene_dir, int image_id, const Intrinsics* expected) {
-  const fs::path path = FirstExisting(scene_dir, "rgb", image_id, -1, {".png", ".jpg"});
+  // BOP's grey-scale datasets (ITODD) keep their images in gray/; they are read as BGR with
+  // three equal channels.
+  std::error_code error;
+  const bool gray = !fs::exists(BopImagePath(scene_dir, "rgb", image_id, -1, ".png"), error) &&
+                    !fs::exists(BopImagePath(scene_dir, "rgb", image_id, -1, ".jpg"), error) &&
+                    (fs::exists(BopImagePath(scene_dir, "gray", image_id, -1, ".png"), error) ||
+                     fs::exists(BopImagePath(scene_dir, "gray", image_id, -1, ".tif"), error));
+  const fs::path path = gray ? FirstExisting(scene_dir, "gray", image_id, -1, {".png", ".tif"})
+                             : FirstExisting(scene_dir, "rgb", image_id, -1, {".png", ".jpg"});
   const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
   if (image.empty()) throw InputError(path.string(), "", "expected a readable colour image");
   CheckSize(image, path, expected);

@@ -65,6 +65,14 @@ constexpr double kRotationFileTolerance = 1e-4;
 /// projected and counted in `rotations_projected` (dataset/core/file_rotation.h).
 BopScene ReadBopScene(const std::filesystem::path& scene_dir);
 
+/// Reads a scene_gt_info.json at `info_path` whose image lists must have one entry per entry of
+/// the same image in `gt` (scene_gt.json). Throws InputError naming the file and key path.
+std::map<int, std::vector<GtInfo>> ReadGtInfoJson(const std::filesystem::path& info_path,
+                                                  const std::map<int, std::vector<GtPose>>& gt);
+
+/// Writes a scene_gt_info.json atomically (one image id per line, as bop_toolkit writes it).
+void WriteGtInfoJson(const std::map<int, std::vector<GtInfo>>& gt_info, const std::filesystem::path& info_path);
+
 /// Writes the scene's JSON files atomically (gt_info only when it is not empty). Poses are
 /// written in millimetres with round-trip precision.
 void WriteBopSceneJson(const BopScene& scene, const std::filesystem::path& scene_dir);
@@ -75,7 +83,8 @@ std::filesystem::path BopImagePath(const std::filesystem::path& scene_dir, const
                                    int image_id, int gt_index = -1,
                                    const std::string& extension = ".png");
 
-/// The colour image (8-bit BGR) of an image id, from rgb/NNNNNN.png or .jpg. When `expected`
+/// The colour image (8-bit BGR) of an image id, from rgb/NNNNNN.png or .jpg, or, when rgb/ has
+/// neither, from gray/NNNNNN.png or .tif (BOP's grey-scale datasets; three equal channels). When `expected`
 /// has a size, the image must have it. Throws InputError for a missing or unreadable image or a
 /// wrong size.
 cv::Mat ReadRgb(const std::filesystem::path& scene_dir, int image_id,

@@ -11,6 +11,7 @@
 #include "dataset/core/atomic_file.h"
 #include "dataset/bop/bop_models.h"
 #include "dataset/bop/bop_scene.h"
+#include "dataset/annotation/scene_annotation.h"
 #include "dataset/generator/contact_sheet.h"
 #include "dataset/bop/episodes.h"
 #include "dataset/engine/generator.h"
@@ -64,40 +65,6 @@ void ClaimOutput(const fs::path& out, const std::string& preset, uint64_t seed) 
   }
   WriteFileAtomically(out / kMarker, marker.dump() + "\n");
 }
-
-}  // namespace
-
-SceneEpisodes AnnotateScene(const fs::path& scene_dir, const EventAnnotationOptions& options, int& next_episode,
-                            int& next_event) {
-  const BopScene scene = ReadBopScene(scene_dir);
-  SceneEpisodes result;
-  if (scene.gt.empty()) return result;
-  const std::vector<GtPose>& first = scene.gt.begin()->second;
-  for (size_t gt_index = 0; gt_index < first.size(); ++gt_index) {
-    std::vector<VisibilitySample> samples;
-    for (const auto& [image_id, infos] : scene.gt_info) {
-      const GtInfo& info = infos.at(gt_index);
-      VisibilitySample sample;
-      sample.image_id = image_id;
-      sample.px_count_visib = info.px_count_visib;
-      sample.px_count_unclipped = info.px_count_all;
-      sample.px_count_all = info.extra.value("px_count_in_image", info.px_count_all);
-      samples.push_back(sample);
-    }
-    EpisodeInfo episode;
-    episode.obj_id = first[gt_index].obj_id;
-    episode.gt_index = static_cast<int>(gt_index);
-    if (!FindEpisode(samples, options, episode)) continue;
-    episode.episode_id = next_episode++;
-    const std::vector<LostReappearEvent> events = FindEvents(samples, episode, options, next_event);
-    next_event += static_cast<int>(events.size());
-    result.episodes.push_back(episode);
-    result.events.insert(result.events.end(), events.begin(), events.end());
-  }
-  return result;
-}
-
-namespace {
 
 /// Every video of the preset planned (cheap, deterministic): scene ids count up from 1 through
 /// the families in order, each video's seed derived from the benchmark seed and its scene id (and

@@ -8,7 +8,7 @@
 
 #include "dataset/bop/benchmark_info.h"
 #include "dataset/bop/episodes.h"
-#include "dataset/scenarios/visibility_events.h"
+#include "dataset/annotation/scene_annotation.h"
 #include "dataset/scenarios/scenario_script.h"
 
 namespace rrbench {
@@ -29,13 +29,6 @@ struct GenerateOptions {
   bool contact_sheets = true;              ///< contact_sheet.png in every scene folder
   std::function<void(const GenerateProgress&)> progress;  ///< called from worker threads, serialised
 };
-
-/// The episodes and lost-reappear events of a generated scene folder, from the visibility in its
-/// scene_gt_info.json (px_count_visib, px_count_all over the extended canvas, and rrbench's
-/// px_count_in_image), by FindEpisode and FindEvents for every object instance. Ids count on from
-/// `next_episode` and `next_event`, which are advanced.
-SceneEpisodes AnnotateScene(const std::filesystem::path& scene_dir, const EventAnnotationOptions& options,
-                            int& next_episode, int& next_event);
 
 /// Generates every video of `preset` into `out`: `<out>/<family>/<scene_id>/` BOP scene folders
 /// with episodes.json (and a contact sheet), `<out>/models/` with the tracked objects' PLY files

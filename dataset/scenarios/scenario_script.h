@@ -11,7 +11,7 @@
 #include "dataset/core/mesh_io.h"
 #include "dataset/render/sensor_model.h"
 #include "dataset/scenarios/timed_path.h"
-#include "dataset/scenarios/visibility_events.h"
+#include "dataset/annotation/visibility_events.h"
 
 namespace rrbench {
 

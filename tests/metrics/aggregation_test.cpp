@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "support/temporary_directory.h"
 
@@ -97,6 +98,38 @@ TEST_CASE("Frame errors survive a CSV round trip, infinities included", "[aggreg
     CHECK(back[i].state == records[i].state);
   }
   CHECK(std::isinf(back[2].error.add));
+}
+
+}  // namespace
+}  // namespace rrbench::metrics
+
+namespace rrbench::metrics {
+namespace {
+
+TEST_CASE("The YCB-Video toolbox AUC is VOCap up to an absolute 0.1 m, whatever the options (case H)",
+          "[aggregation]") {
+  // ADD-S 20, 50, 150 mm and a frame without an estimate; ADD twice those.
+  std::vector<FrameErrorRecord> records(4);
+  const double adds[] = {20.0, 50.0, 150.0, std::numeric_limits<double>::infinity()};
+  std::vector<const FrameErrorRecord*> frames;
+  for (int i = 0; i < 4; ++i) {
+    records[i].diameter_mm = 300.0;
+    records[i].visib_fract = 1.0;
+    records[i].has_estimate = i < 3;
+    records[i].error.adds = adds[i];
+    records[i].error.add = 2.0 * adds[i];
+    frames.push_back(&records[i]);
+  }
+  const AccuracyScores exact = ScoreFrames(frames, ScoreOptions{});
+  CHECK(exact.adds_auc_absolute == Approx(32.5));  // mean(0.8, 0.5, 0, 0)
+  CHECK(exact.adds_auc_ycbv == Approx(45.0));      // (20/4 + 30/2 + 50/2) / 100
+  CHECK(exact.add_auc_ycbv == Approx(40.0));       // ADD 40, 100 (kept: not above 0.1 m), 300, inf: (40/4 + 60/2) / 100
+  ScoreOptions other;
+  other.auc_method = AucMethod::kTrapezoid101;
+  other.absolute_threshold = 0.2;
+  const AccuracyScores changed = ScoreFrames(frames, other);
+  CHECK(changed.adds_auc_absolute != Approx(32.5));
+  CHECK(changed.adds_auc_ycbv == Approx(45.0));
 }
 
 }  // namespace

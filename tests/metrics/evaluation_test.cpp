@@ -165,7 +165,7 @@ TEST_CASE("Evaluate: a BOP CSV and FoundationPose ob_in_cam folders give the sam
     const EvalOutput output = Evaluate(options);
     CheckCaseD(output.scores_json);
   }
-  CHECK(Evaluate(EvalOptions{dir.path() / "bench", dir.path() / "bop", dir.path() / "o", "", {}, {}, {}, true})
+  CHECK(Evaluate(EvalOptions{dir.path() / "bench", dir.path() / "bop", dir.path() / "o", "", {}, {}, {}, true, {}, {}})
             .scores.method == "gigapose");
   // The same poses with a "lost" state where the object is absent: no ghost any more, and the
   // absence is a detected stretch.
@@ -173,7 +173,7 @@ TEST_CASE("Evaluate: a BOP CSV and FoundationPose ob_in_cam folders give the sam
   honest[2].state = "lost";
   WriteResultsJsonl(honest, dir.path() / "honest.jsonl");
   const EvalOutput output =
-      Evaluate(EvalOptions{dir.path() / "bench", dir.path() / "honest.jsonl", dir.path() / "oh", "", {}, {}, {}, true});
+      Evaluate(EvalOptions{dir.path() / "bench", dir.path() / "honest.jsonl", dir.path() / "oh", "", {}, {}, {}, true, {}, {}});
   CHECK(output.scores.mean_honesty.absent_lost == 1);
   CHECK(output.scores.mean_honesty.ghost_rate == Approx(0.0));
   CHECK(output.scores.mean_honesty.detected_stretches == 2);
@@ -262,6 +262,43 @@ TEST_CASE("Evaluate: an error of exactly 0.1 d in the files' millimetres is not 
   REQUIRE(records.size() == 9);
   for (int im = 3; im <= 6; ++im) CHECK(records[im].error.add == 10.0);
   CHECK(records[7].error.add == 50.0);
+}
+
+TEST_CASE("A BOP target list restricts the evaluated images", "[evaluation][bop]") {
+  testing::TemporaryDirectory dir;
+  WriteTieBenchmark(dir.path() / "bench");
+  // Every estimate 0, 10 (the tie: not below 0.1 d) or 50 mm off, as in the tie case: exact on
+  // images 0..2, 10 mm on 3..6, 50 mm on 7 and 8.
+  std::string csv = "scene_id,im_id,obj_id,score,R,t,time\n";
+  const int offset_mm[9] = {0, 0, 0, 10, 10, 10, 10, 50, 50};
+  for (int im = 0; im < 9; ++im) {
+    csv += "1," + std::to_string(im) + ",1,1.0,1 0 0 0 1 0 0 0 1," + std::to_string(offset_mm[im]) + " 0 0,0.01\n";
+  }
+  WriteFileAtomically(dir.path() / "results" / "r.csv", csv);
+  // Images 0, 1, 3 and 7 of object 1 (and an image of another object, which changes nothing).
+  WriteFileAtomically(dir.path() / "targets.json",
+                      R"([{"scene_id": 1, "im_id": 0, "obj_id": 1, "inst_count": 1},)"
+                      R"( {"scene_id": 1, "im_id": 1, "obj_id": 1, "inst_count": 1},)"
+                      R"( {"scene_id": 1, "im_id": 3, "obj_id": 1, "inst_count": 1},)"
+                      R"( {"scene_id": 1, "im_id": 7, "obj_id": 1, "inst_count": 1},)"
+                      R"( {"scene_id": 1, "im_id": 8, "obj_id": 2, "inst_count": 1}])");
+  EvalOptions options;
+  options.bench_dir = dir.path() / "bench";
+  options.results_path = dir.path() / "results";
+  options.out_dir = dir.path() / "out";
+  const EvalOutput all = Evaluate(options);
+  CHECK(all.scores.mean.frames == 9);
+  CHECK(all.scores.mean.add_ar == Approx(100.0 * 3.0 / 9.0));
+  options.targets_file = dir.path() / "targets.json";
+  const EvalOutput listed = Evaluate(options);
+  CHECK_FALSE(listed.cache_hit);  // the list enters the signature
+  CHECK(listed.scores.mean.frames == 4);
+  CHECK(listed.scores.mean.add_ar == Approx(50.0));  // images 0 and 1 below 0.1 d, 3 and 7 not
+  CHECK(listed.scores_json["diagnostics"]["episode_images_outside_targets"] == 5);
+  // A malformed list is one line naming the file and key.
+  WriteFileAtomically(dir.path() / "bad.json", R"([{"scene_id": 1, "im_id": 0, "obj_id": 1}])");
+  options.targets_file = dir.path() / "bad.json";
+  CHECK_THROWS_WITH(Evaluate(options), Catch::Contains("bad.json") && Catch::Contains("inst_count"));
 }
 
 TEST_CASE("rrbench eval writes scores.json and reports bad results in one line with exit 2", "[evaluation]") {

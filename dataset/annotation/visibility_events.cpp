@@ -1,4 +1,4 @@
-#include "dataset/scenarios/visibility_events.h"
+#include "dataset/annotation/visibility_events.h"
 
 #include <cmath>
 
