@@ -14,6 +14,7 @@ void AddInfoCommand(CLI::App& app, Action& run);
 void AddTrackCommand(CLI::App& app, Action& run);
 void AddRunCommand(CLI::App& app, Action& run);
 void AddEvalCommand(CLI::App& app, Action& run);
+void AddOverlayCommand(CLI::App& app, Action& run);
 void AddReportCommand(CLI::App& app, Action& run);
 void AddCompareCommand(CLI::App& app, Action& run);
 /// Registers `diagnose` and its subcommands (`refiner`).

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   rrbench::tools::AddInfoCommand(app, run);
   rrbench::tools::AddTrackCommand(app, run);
   rrbench::tools::AddEvalCommand(app, run);
+  rrbench::tools::AddOverlayCommand(app, run);
   rrbench::tools::AddReportCommand(app, run);
   rrbench::tools::AddCompareCommand(app, run);
   rrbench::tools::AddRunCommand(app, run);
