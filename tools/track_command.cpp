@@ -21,6 +21,7 @@
 #include "dataset/core/json_io.h"
 #include "dataset/core/mesh_io.h"
 #include "dataset/bop/results_io.h"
+#include "tools/benchmark_source.h"
 #include "tools/command.h"
 #include "tools/progress_bar.h"
 #include "tools/track_runner.h"
@@ -33,6 +34,7 @@ using Clock = std::chrono::steady_clock;
 
 struct EpisodeJob {
   std::filesystem::path scene_dir;
+  std::filesystem::path annotation_scene_dir;  ///< where the first-frame visible mask is
   int scene_id = 0;
   EpisodeInfo episode;
   int frames = 0;
@@ -99,7 +101,8 @@ std::vector<FrameResult> TrackEpisode(const EpisodeJob& job, const ObjectModel& 
   TrackerInit init;
   init.frame = ReadFrame(job.scene_dir, scene, episode.first_image);
   init.cam_from_obj = gt->second[episode.gt_index].cam_from_obj;
-  init.visible_mask = ReadMask(job.scene_dir, episode.first_image, episode.gt_index, true, &init.frame.intrinsics);
+  init.visible_mask =
+      ReadMask(job.annotation_scene_dir, episode.first_image, episode.gt_index, true, &init.frame.intrinsics);
 
   std::vector<FrameResult> results;
   const Clock::time_point start = Clock::now();
@@ -153,10 +156,13 @@ class SingleThreadedOpenCv {
 };
 
 /// OUT/config.json: the resolved tracker config and what the run covered.
-void WriteTrackConfig(const std::filesystem::path& out, const TrackerFactory& factory, const std::filesystem::path& bench,
+/// `annotation` is where episodes and first-frame masks came from: the bench itself, or the
+/// annotation derived from a plain BOP split.
+void WriteTrackConfig(const std::filesystem::path& out, const TrackerFactory& factory, const BenchmarkSource& source,
                       int jobs, size_t episodes, size_t frames) {
   WriteJsonFile({{"tracker", factory.resolved_config()},
-                 {"bench", std::filesystem::absolute(bench).string()},
+                 {"bench", std::filesystem::absolute(source.data_dir).string()},
+                 {"annotation", std::filesystem::absolute(source.annotation_dir).string()},
                  {"jobs", jobs},
                  {"episodes", episodes},
                  {"frames", frames}},
@@ -167,7 +173,7 @@ void WriteTrackConfig(const std::filesystem::path& out, const TrackerFactory& fa
 /// files one unsharded run writes. Parts are joined as text, so no number is re-read and
 /// re-printed.
 TrackSummary MergeEpisodeParts(const TrackOptions& options, const std::vector<EpisodeJob>& jobs,
-                               const TrackerFactory& factory, const std::filesystem::path& bench) {
+                               const TrackerFactory& factory, const BenchmarkSource& source) {
   const std::filesystem::path out = options.out;
   std::vector<std::string> missing;
   for (const EpisodeJob& job : jobs) {
@@ -200,7 +206,7 @@ TrackSummary MergeEpisodeParts(const TrackOptions& options, const std::vector<Ep
   }
   WriteFileAtomically(out / "results.jsonl", jsonl);
   WriteFileAtomically(out / "results_bop.csv", csv);
-  WriteTrackConfig(out, factory, bench, options.jobs, jobs.size(), frames);
+  WriteTrackConfig(out, factory, source, options.jobs, jobs.size(), frames);
   TrackSummary summary;
   summary.episodes = static_cast<int>(jobs.size());
   summary.frames = static_cast<int64_t>(frames);
@@ -231,16 +237,18 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   const std::filesystem::path cache = options.cache.empty() ? out / "viewpoint_models" : std::filesystem::path(options.cache);
   const TrackerFactory factory(config, source, cache);
 
-  const std::filesystem::path bench = options.bench;
-  const BenchmarkInfo info = ReadBenchmarkInfo(bench);
+  const BenchmarkSource bench_source = OpenDerivingBenchmark(options.bench, out / "derived");
+  const std::filesystem::path bench = bench_source.data_dir;
+  const BenchmarkInfo info = ReadBenchmarkInfo(bench_source.annotation_dir);
   const std::map<int, ModelInfo> model_infos = ReadModelsInfo(bench / "models");
   std::vector<EpisodeJob> jobs;
   for (const FamilyInfo& family : info.families) {
     for (int scene_id : family.scene_ids) {
       const std::filesystem::path scene_dir = bench / family.name / SceneFolderName(scene_id);
-      const SceneEpisodes episodes = ReadSceneEpisodes(scene_dir);
+      const std::filesystem::path annotation_scene_dir = bench_source.annotation_dir / family.name / SceneFolderName(scene_id);
+      const SceneEpisodes episodes = ReadSceneEpisodes(annotation_scene_dir);
       for (const EpisodeInfo& episode : episodes.episodes) {
-        jobs.push_back({scene_dir, scene_id, episode, episode.last_image - episode.first_image + 1});
+        jobs.push_back({scene_dir, annotation_scene_dir, scene_id, episode, episode.last_image - episode.first_image + 1});
       }
     }
   }
@@ -255,7 +263,7 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
     shard.Check();
     ClaimEpisodeParts(out, {{"tracker", factory.resolved_config()}, {"bench", std::filesystem::absolute(bench).string()}});
   }
-  if (options.merge) return MergeEpisodeParts(options, jobs, factory, bench);
+  if (options.merge) return MergeEpisodeParts(options, jobs, factory, bench_source);
   // This run's episodes: all of them, or this shard's less those already complete.
   std::vector<double> costs;
   for (const EpisodeJob& job : jobs) costs.push_back(job.frames);
@@ -344,7 +352,7 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   });
   WriteResultsJsonl(results, out / "results.jsonl");
   WriteBopResultsCsv(results, out / "results_bop.csv");
-  WriteTrackConfig(out, factory, bench, options.jobs, jobs.size(), results.size());
+  WriteTrackConfig(out, factory, bench_source, options.jobs, jobs.size(), results.size());
   TrackSummary summary;
   summary.episodes = static_cast<int>(jobs.size());
   summary.frames = static_cast<int64_t>(results.size());
@@ -360,7 +368,10 @@ void AddTrackCommand(CLI::App& app, Action& run) {
   auto options = std::make_shared<TrackOptions>();
   CLI::App* command = app.add_subcommand(
       "track", "Run a tracker over every episode of a benchmark and write its results");
-  command->add_option("--bench", options->bench, "benchmark folder (rrbench generate --out)")->required();
+  command->add_option("--bench", options->bench,
+                      "benchmark folder (rrbench generate --out), or a plain BOP dataset or split folder "
+                      "(its episodes derived into OUT/derived)")
+      ->required();
   command->add_option("--tracker", options->tracker,
                       "tracker type: " + [] {
                         std::string joined;
@@ -388,7 +399,10 @@ void AddTrackCommand(CLI::App& app, Action& run) {
       "  rrbench track --bench out/mini --tracker rrtrack --out out/r --merge\n"
       "  rrbench track --bench out/mini --tracker poseonly --config my_refiner.json --out out/r --jobs 2\n"
       "Writes OUT/results.jsonl (per frame: pose, state, score, per-module ms, signals),\n"
-      "OUT/results_bop.csv (BOP results format) and OUT/config.json (the resolved config).");
+      "OUT/results_bop.csv (BOP results format) and OUT/config.json (the resolved config).\n"
+      "A plain BOP split (scene folders with scene_camera.json and scene_gt.json, models/ beside\n"
+      "the split) gets its episodes, events, visibility and first-frame masks derived into\n"
+      "OUT/derived (docs/real_data.md); `rrbench eval --bench` the same split derives the same.");
   command->callback([&run, options, shard] {
     run = [options, shard] {
       if (!shard->empty()) options->shard = ParseShard(*shard);
