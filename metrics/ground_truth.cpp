@@ -10,9 +10,7 @@ namespace rrbench::metrics {
 namespace fs = std::filesystem;
 
 fs::path SceneDir(const fs::path& bench_dir, const std::string& family, int scene_id) {
-  char name[16];
-  std::snprintf(name, sizeof(name), "%06d", scene_id);
-  return bench_dir / family / name;
+  return bench_dir / family / BopIdName(scene_id);
 }
 
 GroundTruth LoadGroundTruth(const fs::path& bench_dir, const GroundTruthSources& sources) {

@@ -64,10 +64,8 @@ void ForEachEpisode(const fs::path& bench, const std::function<bool(const Episod
   std::map<int, Mesh> meshes;
   for (const FamilyInfo& family : benchmark.families) {
     for (int scene_id : family.scene_ids) {
-      char folder[16];
-      std::snprintf(folder, sizeof(folder), "%06d", scene_id);
       EpisodeContext context;
-      context.scene_dir = bench / family.name / folder;
+      context.scene_dir = bench / family.name / BopIdName(scene_id);
       const BopScene scene = ReadBopScene(context.scene_dir);
       context.scene = &scene;
       for (const EpisodeInfo& episode : ReadSceneEpisodes(context.scene_dir).episodes) {

@@ -77,9 +77,7 @@ void TimeBenchmark(const std::filesystem::path& bench, int max_frames, int frame
   int64_t triangles = 0, episodes = 0;
   for (const FamilyInfo& family : info.families) {
     for (int scene_id : family.scene_ids) {
-      char folder[16];
-      std::snprintf(folder, sizeof(folder), "%06d", scene_id);
-      const std::filesystem::path scene_dir = bench / family.name / folder;
+      const std::filesystem::path scene_dir = bench / family.name / BopIdName(scene_id);
       const BopScene scene = ReadBopScene(scene_dir);
       for (const EpisodeInfo& episode : ReadSceneEpisodes(scene_dir).episodes) {
         if (static_cast<int>(timings.refine_ms.size()) >= max_frames) break;

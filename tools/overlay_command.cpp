@@ -38,12 +38,6 @@ const cv::Scalar kEstimateColour(60, 220, 60);   // BGR green
 const cv::Scalar kTruthColour(255, 160, 40);     // BGR light blue
 const cv::Scalar kLostColour(40, 40, 230);       // BGR red
 
-std::string SceneFolderName(int scene_id) {
-  char name[16];
-  std::snprintf(name, sizeof(name), "%06d", scene_id);
-  return name;
-}
-
 void WritePng(const cv::Mat& image, const fs::path& path) {
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", image, bytes)) throw InputError(path.string(), "", "an image OpenCV can encode as PNG");
@@ -128,7 +122,7 @@ int RunOverlay(const OverlayOptions& options) {
   int64_t frames_total = 0;
   for (const FamilyInfo& family : info.families) {
     for (int scene_id : family.scene_ids) {
-      const SceneEpisodes episodes = ReadSceneEpisodes(source.annotation_dir / family.name / SceneFolderName(scene_id));
+      const SceneEpisodes episodes = ReadSceneEpisodes(source.annotation_dir / family.name / BopIdName(scene_id));
       for (const EpisodeInfo& episode : episodes.episodes) {
         if (options.max_episodes > 0 && static_cast<int>(jobs.size()) >= options.max_episodes) break;
         jobs.push_back({family.name, scene_id, episode});
@@ -150,7 +144,7 @@ int RunOverlay(const OverlayOptions& options) {
   ProgressBar bar("overlay " + loaded.method);
   int64_t frames_done = 0;
   for (const Job& job : jobs) {
-    const fs::path scene_dir = source.data_dir / job.family / SceneFolderName(job.scene_id);
+    const fs::path scene_dir = source.data_dir / job.family / BopIdName(job.scene_id);
     const BopScene scene = ReadBopScene(scene_dir);
     const EpisodeInfo& episode = job.episode;
     char folder[64];
@@ -197,7 +191,7 @@ int RunOverlay(const OverlayOptions& options) {
                         !result->cam_from_obj;
       DrawLabel(image, line, 1, lost ? kLostColour : kEstimateColour);
       DrawLabel(image, "green: estimate   blue: ground truth", 2, cv::Scalar(220, 220, 220));
-      WritePng(image, episode_out / (SceneFolderName(image_id) + ".png"));
+      WritePng(image, episode_out / (BopIdName(image_id) + ".png"));
       drawn.push_back(image);
       ++frames_done;
       bar.Update(frames_done, frames_total, std::to_string(jobs.size()) + " episodes");

@@ -108,9 +108,7 @@ RefinerBasinReport RunRefinerBasin(const std::filesystem::path& bench, const Ref
   std::vector<EpisodeRef> episodes;
   for (const FamilyInfo& family : info.families) {
     for (int scene_id : family.scene_ids) {
-      char folder[16];
-      std::snprintf(folder, sizeof(folder), "%06d", scene_id);
-      const std::filesystem::path scene_dir = bench / family.name / folder;
+      const std::filesystem::path scene_dir = bench / family.name / BopIdName(scene_id);
       for (const EpisodeInfo& episode : ReadSceneEpisodes(scene_dir).episodes) {
         episodes.push_back({family.name, scene_dir, scene_id, episode});
       }

@@ -40,12 +40,6 @@ struct EpisodeJob {
   int frames = 0;
 };
 
-std::string SceneFolderName(int scene_id) {
-  char name[16];
-  std::snprintf(name, sizeof(name), "%06d", scene_id);
-  return name;
-}
-
 std::string ObjectName(int obj_id) {
   char name[16];
   std::snprintf(name, sizeof(name), "obj_%06d", obj_id);
@@ -244,8 +238,8 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
   std::vector<EpisodeJob> jobs;
   for (const FamilyInfo& family : info.families) {
     for (int scene_id : family.scene_ids) {
-      const std::filesystem::path scene_dir = bench / family.name / SceneFolderName(scene_id);
-      const std::filesystem::path annotation_scene_dir = bench_source.annotation_dir / family.name / SceneFolderName(scene_id);
+      const std::filesystem::path scene_dir = bench / family.name / BopIdName(scene_id);
+      const std::filesystem::path annotation_scene_dir = bench_source.annotation_dir / family.name / BopIdName(scene_id);
       const SceneEpisodes episodes = ReadSceneEpisodes(annotation_scene_dir);
       for (const EpisodeInfo& episode : episodes.episodes) {
         jobs.push_back({scene_dir, annotation_scene_dir, scene_id, episode, episode.last_image - episode.first_image + 1});

@@ -21,12 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string SceneFolderName(int scene_id) {
-  char name[16];
-  std::snprintf(name, sizeof(name), "%06d", scene_id);
-  return name;
-}
-
 // A BOP scene folder: six digits, scene_camera.json and scene_gt.json.
 bool IsSceneFolder(const fs::path& path, int& scene_id) {
   const std::string name = path.filename().string();
@@ -242,7 +236,7 @@ BopSplitLayout FindBopSplits(const fs::path& path) {
     for (int scene_id : SceneIds(layout.root / split)) {
       const auto [it, inserted] = split_of_scene.emplace(scene_id, split);
       if (!inserted) {
-        throw InputError((layout.root / split / SceneFolderName(scene_id)).string(), "",
+        throw InputError((layout.root / split / BopIdName(scene_id)).string(), "",
                          "scene ids unique across the splits tracked together (also in split " + it->second +
                              "): pass one split folder as --bench");
       }
@@ -267,7 +261,7 @@ BenchmarkInfo DeriveSplitAnnotation(const BopSplitLayout& layout, const fs::path
   int to_render = 0;
   for (const std::string& split : layout.splits) {
     for (int scene_id : SceneIds(layout.root / split)) {
-      SceneWork work{split, scene_id, layout.root / split / SceneFolderName(scene_id), {}};
+      SceneWork work{split, scene_id, layout.root / split / BopIdName(scene_id), {}};
       work.scene = ReadBopScene(work.scene_dir);
       for (const auto& [image_id, poses] : work.scene.gt) {
         for (size_t k = 0; k < poses.size(); ++k) {
@@ -289,7 +283,7 @@ BenchmarkInfo DeriveSplitAnnotation(const BopSplitLayout& layout, const fs::path
   nlohmann::ordered_json scene_records = nlohmann::ordered_json::array();
   for (SceneWork& work : scenes) {
     BopScene& scene = work.scene;
-    const fs::path out_scene = annotation_dir / work.split / SceneFolderName(work.scene_id);
+    const fs::path out_scene = annotation_dir / work.split / BopIdName(work.scene_id);
     std::unique_ptr<SceneRendering> rendering;
     auto renderer = [&]() -> SceneRendering& {
       if (!rendering) rendering = std::make_unique<SceneRendering>(scene, models_dir, meshes, options);

@@ -154,6 +154,12 @@ cv::Mat ReadExrDepth(const fs::path& path) {
 
 }  // namespace
 
+std::string BopIdName(int id) {
+  char name[16];
+  std::snprintf(name, sizeof(name), "%06d", id);
+  return name;
+}
+
 fs::path BopImagePath(const fs::path& scene_dir, const std::string& kind, int image_id, int gt_index,
                       const std::string& extension) {
   char name[32];

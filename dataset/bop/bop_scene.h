@@ -77,6 +77,9 @@ void WriteGtInfoJson(const std::map<int, std::vector<GtInfo>>& gt_info, const st
 /// written in millimetres with round-trip precision.
 void WriteBopSceneJson(const BopScene& scene, const std::filesystem::path& scene_dir);
 
+/// An id in six digits ("000042"), as BOP names scene folders and image files.
+std::string BopIdName(int id);
+
 /// Path of an image of a scene: kind is "rgb", "depth", "mask" or "mask_visib"; `gt_index` only
 /// for masks. `extension` includes the dot.
 std::filesystem::path BopImagePath(const std::filesystem::path& scene_dir, const std::string& kind,

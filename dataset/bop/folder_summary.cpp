@@ -118,9 +118,7 @@ Json SummarizeBenchmark(const fs::path& path) {
     int videos = 0, episodes = 0, events = 0, frames = 0;
     std::map<std::string, int> kinds;
     for (int scene_id : family.scene_ids) {
-      char name[16];
-      std::snprintf(name, sizeof(name), "%06d", scene_id);
-      const fs::path scene_dir = path / family.name / name;
+      const fs::path scene_dir = path / family.name / BopIdName(scene_id);
       if (!IsSceneFolder(scene_dir)) {
         throw InputError((path / "benchmark.json").string(), family.name + ".scene_ids",
                          "expected scene folder " + scene_dir.string() + " (missing)");

@@ -152,9 +152,7 @@ nlohmann::ordered_json ComputeMotionProfiles(const fs::path& bench_dir, const Be
     MotionSamples pooled;
     Json episodes = Json::array();
     for (int scene_id : family.scene_ids) {
-      char name[16];
-      std::snprintf(name, sizeof(name), "%06d", scene_id);
-      const fs::path scene_dir = bench_dir / family.name / name;
+      const fs::path scene_dir = bench_dir / family.name / BopIdName(scene_id);
       const BopScene scene = ReadBopScene(scene_dir);
       for (const EpisodeInfo& episode : ReadSceneEpisodes(scene_dir).episodes) {
         const MotionSamples samples = EpisodeMotion(scene, episode);

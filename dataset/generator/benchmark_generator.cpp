@@ -41,12 +41,6 @@ struct PlannedVideo {
   VideoBuild build;
 };
 
-std::string SceneFolderName(int scene_id) {
-  char name[16];
-  std::snprintf(name, sizeof(name), "%06d", scene_id);
-  return name;
-}
-
 // Refuses an output folder that holds anything but an earlier run of the same preset and seed.
 void ClaimOutput(const fs::path& out, const std::string& preset, uint64_t seed) {
   std::error_code error;
@@ -89,7 +83,7 @@ std::vector<PlannedVideo> PlanVideos(const Preset& preset, const fs::path& out, 
       PlannedVideo video;
       video.family = static_cast<int>(family);
       video.scene_id = scene_id;
-      video.scene_dir = out / entry.script.family / SceneFolderName(scene_id);
+      video.scene_dir = out / entry.script.family / BopIdName(scene_id);
       uint64_t video_seed = DeriveSeed(seed, static_cast<uint64_t>(scene_id));
       if (spec.variant > 0) video_seed = DeriveSeed(video_seed, static_cast<uint64_t>(spec.variant));
       video.build = BuildVideo(entry.script, spec, video_seed, assets);
@@ -166,7 +160,7 @@ void RenderVideos(const std::vector<PlannedVideo>& videos, const GenerateOptions
   if (!incomplete.empty()) {
     std::sort(incomplete.begin(), incomplete.end());
     std::string list;
-    for (int scene_id : incomplete) list += (list.empty() ? "" : ", ") + SceneFolderName(scene_id);
+    for (int scene_id : incomplete) list += (list.empty() ? "" : ", ") + BopIdName(scene_id);
     throw InputError(videos.front().scene_dir.parent_path().parent_path().string(), "--merge",
                      "every video rendered by its shard before the merge (" + std::to_string(incomplete.size()) +
                          " of " + std::to_string(videos.size()) + " unfinished: scenes " + list +
