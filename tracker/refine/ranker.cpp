@@ -13,6 +13,9 @@ void RankerOptions::Check(const std::string& source) const {
     throw InputError(source, "inlier_fraction_of_diameter", "expected > 0");
   }
   if (!(occlusion_delta > 0.0)) throw InputError(source, "occlusion_delta", "expected > 0 metres");
+  if (!(min_visible_share >= 0.0 && min_visible_share <= 1.0)) {
+    throw InputError(source, "min_visible_share", "expected a share in [0, 1]");
+  }
   for (double w : {bias, weight_inliers, weight_free_space, weight_silhouette, weight_color}) {
     if (!std::isfinite(w)) throw InputError(source, "weights", "expected finite numbers");
   }
@@ -21,6 +24,8 @@ void RankerOptions::Check(const std::string& source) const {
 nlohmann::json RankerOptions::ToJson() const {
   return {{"inlier_fraction_of_diameter", inlier_fraction_of_diameter},
           {"occlusion_delta", occlusion_delta},
+          {"occlusion_aware", occlusion_aware},
+          {"min_visible_share", min_visible_share},
           {"bias", bias},
           {"weight_inliers", weight_inliers},
           {"weight_free_space", weight_free_space},
@@ -36,6 +41,8 @@ RankerOptions RankerOptions::FromJson(const nlohmann::json& json, const std::str
   reader.RejectKeysNotIn(options.ToJson());
   reader.Read("inlier_fraction_of_diameter", options.inlier_fraction_of_diameter);
   reader.Read("occlusion_delta", options.occlusion_delta);
+  reader.Read("occlusion_aware", options.occlusion_aware);
+  reader.Read("min_visible_share", options.min_visible_share);
   reader.Read("bias", options.bias);
   reader.Read("weight_inliers", options.weight_inliers);
   reader.Read("weight_free_space", options.weight_free_space);
@@ -59,9 +66,11 @@ RankScore Ranker::Score(const Frame& frame, const MaskRender& render,
   const double tau = options_.inlier_fraction_of_diameter * diameter_;
   const double s = render.scale;
   int inliers = 0, behind = 0, compared = 0;
-  int inside = 0, outside = 0;
-  double color_inside = 0.0, color_outside = 0.0;
-  int both = 0, rendered = 0, observed = 0;
+  // Silhouette and colour sums over every rendered pixel ([0]) and over the visible ones ([1]).
+  struct Sums {
+    int inside = 0, outside = 0, both = 0, rendered = 0, observed = 0;
+    double color_inside = 0.0, color_outside = 0.0;
+  } sums[2];
   for (int j = 0; j < render.mask.rows; ++j) {
     const int y = static_cast<int>(std::floor((render.roi_scaled.y + j + 0.5) / s));
     if (y < 0 || y >= frame.intrinsics.height) continue;
@@ -72,33 +81,44 @@ RankScore Ranker::Score(const Frame& frame, const MaskRender& render,
       const double pf = histograms.initialized()
                             ? histograms.ForegroundPosterior(frame.rgb.at<cv::Vec3b>(y, x))
                             : 0.5;
+      bool occluded = false;
       if (in_render) {
-        ++inside;
-        color_inside += pf;
         const float rendered_depth = render.depth.at<float>(j, i);
         const float measured = frame.depth.empty() ? 0.0f : frame.depth.at<float>(y, x);
-        if (measured > 0.0f && measured >= rendered_depth - options_.occlusion_delta) {
+        occluded = measured > 0.0f && measured < rendered_depth - options_.occlusion_delta;
+        if (measured > 0.0f && !occluded) {
           ++compared;
           if (std::abs(measured - rendered_depth) < tau) ++inliers;
           if (measured > rendered_depth + std::max(options_.occlusion_delta, tau)) ++behind;
         }
-      } else {
-        ++outside;
-        color_outside += pf;
       }
       const bool in_observed =
           observed_mask.empty() ? pf > 0.5 : observed_mask.at<uchar>(y, x) != 0;
-      rendered += in_render;
-      observed += in_observed;
-      both += in_render && in_observed;
+      for (int k = 0; k < 2; ++k) {
+        if (k == 1 && occluded) continue;  // an occluded rendered pixel is neither inside nor outside
+        Sums& sum = sums[k];
+        if (in_render) {
+          ++sum.inside;
+          sum.color_inside += pf;
+        } else {
+          ++sum.outside;
+          sum.color_outside += pf;
+        }
+        sum.rendered += in_render;
+        sum.observed += in_observed;
+        sum.both += in_render && in_observed;
+      }
     }
   }
   score.compared_pixels = compared;
   score.depth_inliers = compared > 0 ? double(inliers) / compared : 0.0;
   score.free_space = compared > 0 ? double(behind) / compared : 0.0;
-  const int either = rendered + observed - both;
-  score.silhouette = either > 0 ? double(both) / either : 0.0;
-  score.color = (inside > 0 ? color_inside / inside : 0.0) - (outside > 0 ? color_outside / outside : 0.0);
+  score.visible_share = sums[0].rendered > 0 ? double(sums[1].rendered) / sums[0].rendered : 0.0;
+  const Sums& used = sums[options_.occlusion_aware && score.visible_share >= options_.min_visible_share ? 1 : 0];
+  const int either = used.rendered + used.observed - used.both;
+  score.silhouette = either > 0 ? double(used.both) / either : 0.0;
+  score.color = (used.inside > 0 ? used.color_inside / used.inside : 0.0) -
+                (used.outside > 0 ? used.color_outside / used.outside : 0.0);
   score.score = RankerScore(options_, {score.depth_inliers, score.free_space, score.silhouette, score.color});
   return score;
 }

@@ -16,6 +16,11 @@ namespace rrbench {
 struct RankerOptions {
   double inlier_fraction_of_diameter = 0.1;  ///< |D_obs - D_r| below this * diameter is an inlier
   double occlusion_delta = 0.015;  ///< observed nearer than rendered by this: occluded (VSD delta)
+  /// The silhouette and colour cues count only the rendered pixels the depth does not show to
+  /// be occluded (observed nearer by occlusion_delta), when at least min_visible_share of the
+  /// rendered pixels are visible so; otherwise, and when false, every rendered pixel.
+  bool occlusion_aware = false;
+  double min_visible_share = 0.3;
   /// The logistic weights fitted on the dev preset's logged recovery hypotheses (`rrbench fit
   /// ranker`, 2026-12-16; ROC AUC 0.927 on dev, 0.934 on full, against 0.782 / 0.784 for the
   /// hand-set -4, 3, -4, 3, 1 kept in configs/rrtrack_hand_ranker.json). The score estimates the
@@ -38,6 +43,7 @@ struct RankScore {
   double color = 0.0;          ///< L: mean P(fg) inside the silhouette minus outside, in [-1, 1]
   double score = 0.0;          ///< sigmoid(bias + weights . cues), in (0, 1)
   int compared_pixels = 0;     ///< rendered pixels with a depth measurement, not occluded
+  double visible_share = 1.0;  ///< rendered pixels not shown occluded by the depth, of all rendered
 };
 
 /// Scores a refined hypothesis against a frame (stands in for FoundationPose's ranker).

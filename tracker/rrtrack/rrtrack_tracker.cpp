@@ -808,6 +808,7 @@ nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int a
                            {"free_space", Rounded(tried.rank.free_space)},
                            {"silhouette", Rounded(tried.rank.silhouette)},
                            {"color", Rounded(tried.rank.color)},
+                           {"visible_share", Rounded(tried.rank.visible_share)},
                            {"compared_pixels", tried.rank.compared_pixels}};
     }
     hypotheses.push_back(entry);
