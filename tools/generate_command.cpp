@@ -14,17 +14,53 @@
 
 namespace rrbench::tools {
 
+namespace {
+
+struct Options {
+  std::string preset = "mini";
+  std::string out;
+  std::optional<uint64_t> seed;
+  int jobs = 1;
+  std::string assets;
+  bool no_contact_sheets = false;
+  std::string shard;
+  bool merge = false;
+};
+
+/// Generates (a shard of) the benchmark into options.out, which exists, and reports it.
+int Generate(const Options& options, const Preset& preset, GenerateOptions& generate, ProgressBar& bar) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!options.shard.empty()) {
+    const Shard shard = ParseShard(options.shard);
+    const std::vector<int> scene_ids = GenerateBenchmarkShard(preset, options.out, generate, shard);
+    bar.Finish();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::string list;
+    for (int scene_id : scene_ids) list += " " + std::to_string(scene_id);
+    std::cerr << "rrbench: shard " << shard.ToString() << " rendered " << scene_ids.size() << " videos (scenes"
+              << (list.empty() ? " none" : list) << ") in " << static_cast<int>(seconds + 0.5) << " s into "
+              << options.out << "; after every shard: rrbench generate --merge\n";
+    return 0;
+  }
+  generate.merge = options.merge;
+  const BenchmarkInfo info = GenerateBenchmark(preset, options.out, generate);
+  bar.Finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  int videos = 0, episodes = 0, events = 0;
+  for (const FamilyInfo& family : info.families) {
+    videos += family.videos;
+    episodes += family.episodes;
+    events += family.events;
+  }
+  std::cerr << "rrbench: generated " << videos << " videos, " << episodes << " episodes, " << events
+            << " lost-reappear events in " << static_cast<int>(seconds + 0.5) << " s into " << options.out
+            << " (rrbench info " << options.out << " prints its Table I)\n";
+  return 0;
+}
+
+}  // namespace
+
 void AddGenerateCommand(CLI::App& app, Action& run) {
-  struct Options {
-    std::string preset = "mini";
-    std::string out;
-    std::optional<uint64_t> seed;
-    int jobs = 1;
-    std::string assets;
-    bool no_contact_sheets = false;
-    std::string shard;
-    bool merge = false;
-  };
   auto options = std::make_shared<Options>();
   CLI::App* command = app.add_subcommand("generate", "Generate a benchmark: render every video of a preset into BOP episode folders");
   command->add_option("--preset", options->preset, "mini, dev, full, or a preset file (scenes/*.json)")->capture_default_str();
@@ -33,7 +69,7 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
   command->add_option("--jobs", options->jobs, "videos generated at once (each uses cores / jobs render threads)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  command->add_option("--assets", options->assets, "folder of real meshes (NAME.ply/.obj/...) that replace procedural assets");
+  command->add_option("--assets", options->assets, "folder of real meshes (NAME.ply/.obj/...) that replace procedural assets; it must exist and replace at least one");
   command->add_flag("--no-contact-sheets", options->no_contact_sheets, "skip contact_sheet.png in each scene folder");
   command->add_option("--shard", options->shard,
                       "K/N: render only shard K (0-based) of N, a partition of the videos by render cost; "
@@ -63,34 +99,17 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
         bar.Update(progress.frames_done, progress.frames_total,
                    std::to_string(progress.videos_done) + "/" + std::to_string(progress.videos_total) + " videos");
       };
+      const bool existed = std::filesystem::exists(options->out);
       EnsureWritableFolder(options->out);
-      const auto start = std::chrono::steady_clock::now();
-      if (!options->shard.empty()) {
-        const Shard shard = ParseShard(options->shard);
-        const std::vector<int> scene_ids = GenerateBenchmarkShard(preset, options->out, generate, shard);
-        bar.Finish();
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::string list;
-        for (int scene_id : scene_ids) list += " " + std::to_string(scene_id);
-        std::cerr << "rrbench: shard " << shard.ToString() << " rendered " << scene_ids.size() << " videos (scenes"
-                  << (list.empty() ? " none" : list) << ") in " << static_cast<int>(seconds + 0.5) << " s into "
-                  << options->out << "; after every shard: rrbench generate --merge\n";
-        return 0;
+      try {
+        return Generate(*options, preset, generate, bar);
+      } catch (...) {
+        // A run refused before it wrote anything (a bad --assets folder, a bad shard) leaves
+        // no empty folder behind.
+        std::error_code error;
+        if (!existed && std::filesystem::is_empty(options->out, error)) std::filesystem::remove(options->out, error);
+        throw;
       }
-      generate.merge = options->merge;
-      const BenchmarkInfo info = GenerateBenchmark(preset, options->out, generate);
-      bar.Finish();
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      int videos = 0, episodes = 0, events = 0;
-      for (const FamilyInfo& family : info.families) {
-        videos += family.videos;
-        episodes += family.episodes;
-        events += family.events;
-      }
-      std::cerr << "rrbench: generated " << videos << " videos, " << episodes << " episodes, " << events
-                << " lost-reappear events in " << static_cast<int>(seconds + 0.5) << " s into " << options->out
-                << " (rrbench info " << options->out << " prints its Table I)\n";
-      return 0;
     };
   });
 }

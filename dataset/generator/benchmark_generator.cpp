@@ -91,6 +91,7 @@ std::vector<PlannedVideo> PlanVideos(const Preset& preset, const fs::path& out, 
       ++scene_id;
     }
   }
+  assets.CheckAssetsDirUsed();
   return videos;
 }
 

@@ -684,6 +684,19 @@ Asset MakePandaFinger() {
 AssetLibrary::AssetLibrary(std::filesystem::path assets_dir, MeshLoadOptions file_options)
     : assets_dir_(std::move(assets_dir)), file_options_(std::move(file_options)) {
   file_options_.Check();
+  std::error_code error;
+  if (!assets_dir_.empty() && !std::filesystem::is_directory(assets_dir_, error)) {
+    throw InputError(assets_dir_.string(), "--assets", "expected an existing folder of mesh files");
+  }
+}
+
+void AssetLibrary::CheckAssetsDirUsed() const {
+  if (assets_dir_.empty() || asked_.empty() || loaded_from_dir_ > 0) return;
+  std::string names;
+  for (const std::string& name : asked_) names += (names.empty() ? "" : ", ") + name;
+  throw InputError(assets_dir_.string(), "--assets",
+                   "mesh files named after the assets the benchmark uses (NAME.ply/.obj/.glb/.gltf/.stl/.dae), "
+                   "but none of its files is; the names used: " + names);
 }
 
 void AssetLibrary::AddFile(const std::string& name, const std::filesystem::path& path, const MeshLoadOptions& options,
@@ -700,6 +713,7 @@ void AssetLibrary::AddFile(const std::string& name, const std::filesystem::path&
 }
 
 const Asset& AssetLibrary::Get(const std::string& name, const std::string& source) {
+  asked_.insert(name);
   const auto cached = cache_.find(name);
   if (cached != cache_.end()) return cached->second;
   const auto file = files_.find(name);
@@ -713,6 +727,7 @@ const Asset& AssetLibrary::Get(const std::string& name, const std::string& sourc
       if (!std::filesystem::is_regular_file(path)) continue;
       Asset asset{name, LoadMesh(path, file_options_), Material()};
       asset.mesh.Check(path.string());
+      ++loaded_from_dir_;
       return cache_.emplace(name, std::move(asset)).first->second;
     }
   }

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ struct Asset {
 /// YCB models can use them. Names that are not procedural may also come from such a file.
 class AssetLibrary {
  public:
+  /// `assets_dir` (`rrbench generate --assets`), when given, must be an existing folder;
+  /// throws InputError naming it otherwise.
   explicit AssetLibrary(std::filesystem::path assets_dir = {}, MeshLoadOptions file_options = {});
 
   /// The asset called `name`, built (or loaded) once and cached. Throws InputError naming
@@ -50,11 +53,18 @@ class AssetLibrary {
   /// Every procedural asset name.
   static std::vector<std::string> ProceduralNames();
 
+  /// Throws InputError naming assets_dir when one is given, assets were asked for and none was
+  /// loaded from it (its files are named after none of them), listing the names asked for: a
+  /// folder of meshes that replaces nothing is a mistake, not a choice.
+  void CheckAssetsDirUsed() const;
+
  private:
   std::filesystem::path assets_dir_;
   MeshLoadOptions file_options_;
   std::map<std::string, std::pair<std::filesystem::path, MeshLoadOptions>> files_;
   std::map<std::string, Asset> cache_;
+  std::set<std::string> asked_;  ///< every name Get was called with
+  int loaded_from_dir_ = 0;      ///< assets loaded from assets_dir
 };
 
 /// A procedural asset by name (no file lookup). Throws InputError for an unknown name.

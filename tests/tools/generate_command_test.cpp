@@ -53,6 +53,21 @@ TEST_CASE("generate refuses bad scripts and occupied folders with one line and e
   CHECK_THAT(occupied.err, Catch::Contains("occupied") && Catch::Contains("empty folder"));
   CHECK(RunRrbench("generate --preset nonexistent.json --out " + Quote(temporary / "x")).exit_code == 2);
   CHECK(RunRrbench("generate --help").exit_code == 0);
+
+  // An --assets folder that is missing, or whose files replace no asset, is not ignored.
+  const auto missing = RunRrbench("generate --preset " + Quote(kTinyPreset) + " --out " + Quote(temporary / "a") +
+                                  " --assets " + Quote(temporary / "no_meshes_here"));
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.err, Catch::Contains("no_meshes_here") && Catch::Contains("--assets"));
+  CHECK(std::count(missing.err.begin(), missing.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(temporary / "a"));
+  fs::create_directories(temporary / "meshes");
+  std::ofstream(temporary / "meshes" / "CrackerBox.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const auto unused = RunRrbench("generate --preset " + Quote(kTinyPreset) + " --out " + Quote(temporary / "b") +
+                                 " --assets " + Quote(temporary / "meshes"));
+  CHECK(unused.exit_code == 2);
+  CHECK_THAT(unused.err, Catch::Contains("meshes") && Catch::Contains("none of its files"));
+  CHECK_FALSE(fs::exists(temporary / "b"));
 }
 
 }  // namespace

@@ -129,10 +129,19 @@ TEST_CASE("generate --shard K/N, joined by --merge, is byte-identical to one run
 
   SECTION("a killed shard resumes; a merge before every shard is done names the missing videos") {
     const fs::path out = directory / "killed";
-    // Shard 0 finishes; shard 1 is killed wherever it is after 0.4 s (before its claim, between
-    // frames or in a write): whichever, its videos are unfinished and its rerun completes them.
+    // Shard 0 finishes; shard 1 is killed wherever it is after 0.1 s (before its claim, between
+    // frames, in a write, or done: the tiny preset may render in less), then one frame of each of
+    // its videos is removed, as a kill between frames leaves it. Its videos are unfinished
+    // however far the kill came, and its rerun completes them.
     REQUIRE(RunRrbench(preset + " --out " + Quote(out) + " --shard 0/2").exit_code == 0);
-    RunKilledAfter(preset + " --out " + Quote(out) + " --shard 1/2", 0.4);
+    RunKilledAfter(preset + " --out " + Quote(out) + " --shard 1/2", 0.1);
+    for (const auto& family : fs::directory_iterator(out)) {
+      if (!family.is_directory()) continue;
+      for (const char* scene : {"000001", "000002"}) {  // shard 1's videos (scene ids 1 and 2)
+        fs::remove(family.path() / scene / "rgb" / "000004.png");
+        fs::remove(family.path() / scene / "scene_gt.json");
+      }
+    }
     const auto early = RunRrbench(preset + " --out " + Quote(out) + " --merge");
     CHECK(early.exit_code == 2);
     CHECK_THAT(early.err, Catch::Contains("--merge") && Catch::Contains("unfinished"));

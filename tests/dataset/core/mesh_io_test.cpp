@@ -372,6 +372,19 @@ std::vector<Eigen::Vector3d> UnitCubeCorners() {
   return testing::BoxMesh({1, 1, 1}).vertices;
 }
 
+TEST_CASE("LoadMesh finds a texture whose name the material file writes with a trailing space", "[mesh_io]") {
+  TemporaryDirectory dir;
+  const cv::Mat texture(2, 2, CV_8UC3, cv::Scalar(40, 50, 60));
+  WriteTexturedCubeObj(dir, texture);
+  WriteText(dir / "cube.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd textures/cube.png \n");  // as the YCB objects' .mtl
+  const Mesh mesh = LoadMesh(dir / "cube.obj");
+  REQUIRE(mesh.texture.size() == texture.size());
+  CHECK(cv::norm(mesh.texture, texture, cv::NORM_INF) == 0.0);
+  // A name that names no file with or without the space is still an error naming it.
+  std::filesystem::remove(dir / "textures" / "cube.png");
+  RequireInputErrorNaming(dir / "cube.obj", dir / "textures" / "cube.png");
+}
+
 TEST_CASE("LoadMesh reads an OBJ with its material's texture through assimp", "[mesh_io]") {
   TemporaryDirectory dir;
   cv::Mat texture(2, 3, CV_8UC3, cv::Scalar(10, 20, 30));

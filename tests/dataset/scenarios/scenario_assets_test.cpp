@@ -275,6 +275,42 @@ TEST_CASE("An unknown asset name fails naming the source and listing the known n
   }
 }
 
+TEST_CASE("An assets folder that is missing or replaces nothing is an error naming it", "[assets]") {
+  testing::TemporaryDirectory folder;
+  const std::filesystem::path missing = folder.path() / "no_such_folder";
+  try {
+    AssetLibrary library(missing);
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    CHECK(error.file() == missing.string());
+    CHECK(std::string(error.what()).find("existing folder") != std::string::npos);
+  }
+  // Files named after no asset used: the check after planning names the folder and the names.
+  { std::ofstream(folder.path() / "Cracker Box.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; }
+  AssetLibrary unused(folder.path());
+  CHECK_NOTHROW(unused.CheckAssetsDirUsed());  // nothing asked for yet
+  unused.Get("sugar_box");
+  unused.Get("dingo_teal");
+  try {
+    unused.CheckAssetsDirUsed();
+    FAIL("expected an InputError");
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    CHECK(error.file() == folder.path().string());
+    CHECK(message.find("sugar_box") != std::string::npos);
+    CHECK(message.find("dingo_teal") != std::string::npos);
+  }
+  // One file used is enough; no folder at all is never an error.
+  std::filesystem::copy_file(folder.path() / "Cracker Box.obj", folder.path() / "sugar_box.obj");
+  AssetLibrary used(folder.path());
+  used.Get("sugar_box");
+  used.Get("dingo_teal");
+  CHECK_NOTHROW(used.CheckAssetsDirUsed());
+  AssetLibrary none;
+  none.Get("sugar_box");
+  CHECK_NOTHROW(none.CheckAssetsDirUsed());
+}
+
 TEST_CASE("The library caches assets and builds procedural ones without an assets folder", "[assets]") {
   AssetLibrary library;
   const Asset& first = library.Get("sugar_box");
