@@ -1,6 +1,8 @@
 #include "metrics/compare.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <map>
 
 #include "dataset/core/input_error.h"
 
@@ -14,12 +16,20 @@ nlohmann::json Scores(double adds_ar, double delay) {
     "runtime": {"all": {"mean_total_ms": 18.0}}})");
 }
 
-TEST_CASE("Identical scores compare equal, and options, runtime and outcomes are not scores", "[compare]") {
+TEST_CASE("Identical scores compare equal, options and outcomes are not scores, timing is left out", "[compare]") {
   const Comparison comparison = CompareScores(Scores(73.5, 2.0), Scores(73.5, 2.0), CompareOptions{});
   CHECK(comparison.beyond == 0);
-  REQUIRE(comparison.scores.size() == 4);  // mean.adds_ar, mean.frames, mean.fps, events.all.median_delay
+  // events.all.median_delay, mean.adds_ar, mean.fps, mean.frames, runtime.all.mean_total_ms
+  REQUIRE(comparison.scores.size() == 5);
   CHECK(comparison.scores[0].key == "events.all.median_delay");  // in key order
   CHECK(comparison.scores[1].key == "mean.adds_ar");
+  CHECK(comparison.compared == 3);
+  CHECK(comparison.timing_left_out == 2);
+  CHECK(comparison.scores[2].timing);
+  CHECK_FALSE(comparison.scores[2].compared);
+  CHECK(comparison.scores[4].key == "runtime.all.mean_total_ms");
+  CHECK(comparison.scores[4].timing);
+  CHECK(comparison.compared_by_section == std::map<std::string, int>{{"events", 1}, {"mean", 2}});
   CHECK(ComparisonToMarkdown(comparison, CompareOptions{}, false).find("0 beyond tolerance") != std::string::npos);
 }
 
@@ -46,10 +56,58 @@ TEST_CASE("A score missing on one side, or null against a number, is beyond tole
   current["mean"]["fps"] = 55.2;
   current["mean"]["add_ar"] = 55.1;
   const Comparison comparison = CompareScores(Scores(73.5, 2.0), current, CompareOptions{});
-  CHECK(comparison.beyond == 3);
+  CHECK(comparison.beyond == 2);  // the FPS (null against 55.2) is timing, left out
+  CompareOptions timing;
+  timing.timing = true;
+  CHECK(CompareScores(Scores(73.5, 2.0), current, timing).beyond == 3);
   CompareOptions bad;
   bad.tolerance = -1;
   CHECK_THROWS_AS(CompareScores(current, current, bad), InputError);
+  bad = CompareOptions{};
+  bad.timing_tolerance = std::nan("");
+  CHECK_THROWS_AS(CompareScores(current, current, bad), InputError);
+}
+
+TEST_CASE("Timing is told by its key, compared relative to the baseline, milliseconds lower is better",
+          "[compare]") {
+  const nlohmann::json baseline = nlohmann::json::parse(R"({
+    "families": {"robot_ms": {"adds_ar": 50.0, "fps": 20.0}},
+    "events": {"kinds": {"fps": {"events": 7, "success_rate": 40.0}}},
+    "bench": {"total_s": 10.0, "frames": 300},
+    "runtime": {"all": {"frames": 100, "mean_total_ms": 40.0, "mean_module_ms": {"refine": 0.002}}}})");
+  const Comparison same = CompareScores(baseline, baseline, CompareOptions{});
+  std::map<std::string, bool> timing;
+  for (const ScoreDifference& d : same.scores) timing[d.key] = d.timing;
+  CHECK(timing == std::map<std::string, bool>{{"bench.frames", false},
+                                              {"bench.total_s", true},
+                                              {"events.kinds.fps.events", false},  // a kind named "fps"
+                                              {"events.kinds.fps.success_rate", false},
+                                              {"families.robot_ms.adds_ar", false},  // a family named "robot_ms"
+                                              {"families.robot_ms.fps", true},
+                                              {"runtime.all.mean_module_ms.refine", true},
+                                              {"runtime.all.mean_total_ms", true}});
+  for (const ScoreDifference& d : same.scores) {
+    CHECK((d.key.rfind("events.", 0) == 0 ? d.baseline_events == 7 && d.current_events == 7
+                                          : !d.baseline_events && !d.current_events));
+  }
+
+  CompareOptions options;
+  options.timing = true;
+  options.timing_tolerance = 0.25;
+  options.regressions_only = true;
+  nlohmann::json current = baseline;
+  current["runtime"]["all"]["mean_total_ms"] = 49.0;                   // +22.5 %: within 25 % + 0.1
+  current["runtime"]["all"]["mean_module_ms"]["refine"] = 0.009;       // +350 %, but within the margin
+  current["families"]["robot_ms"]["fps"] = 30.0;                      // faster
+  CHECK(CompareScores(baseline, current, options).beyond == 0);
+  current["runtime"]["all"]["mean_total_ms"] = 50.2;                   // +25.5 %: slower beyond
+  const Comparison slower = CompareScores(baseline, current, options);
+  REQUIRE(slower.beyond == 1);
+  current["runtime"]["all"]["mean_total_ms"] = 20.0;                   // faster
+  current["families"]["robot_ms"]["fps"] = 14.0;                      // -30 %: slower beyond
+  CHECK(CompareScores(baseline, current, options).beyond == 1);
+  options.regressions_only = false;
+  CHECK(CompareScores(baseline, current, options).beyond == 2);       // 40 -> 20 ms counts too
 }
 
 }  // namespace
