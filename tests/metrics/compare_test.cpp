@@ -40,7 +40,7 @@ TEST_CASE("A change beyond the tolerance is reported, within it is not", "[compa
   const Comparison worse = CompareScores(Scores(73.5, 2.0), Scores(72.9, 2.0), options);
   CHECK(worse.beyond == 1);
   const std::string markdown = ComparisonToMarkdown(worse, options, false);
-  CHECK(markdown.find("| mean.adds_ar | 73.500 | 72.900 | -0.600 | **beyond** |") != std::string::npos);
+  CHECK(markdown.find("| mean.adds_ar |  | 73.500 | 72.900 | -0.600 | **beyond** |") != std::string::npos);
   // An improvement fails too unless only regressions count.
   CHECK(CompareScores(Scores(73.5, 2.0), Scores(74.5, 2.0), options).beyond == 1);
   options.regressions_only = true;
