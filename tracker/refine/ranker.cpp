@@ -66,11 +66,12 @@ RankScore Ranker::Score(const Frame& frame, const MaskRender& render,
   const double tau = options_.inlier_fraction_of_diameter * diameter_;
   const double s = render.scale;
   int inliers = 0, behind = 0, compared = 0;
-  // Silhouette and colour sums over every rendered pixel ([0]) and over the visible ones ([1]).
-  struct Sums {
-    int inside = 0, outside = 0, both = 0, rendered = 0, observed = 0;
-    double color_inside = 0.0, color_outside = 0.0;
-  } sums[2];
+  // Silhouette and colour sums over every pixel of the crop, and the share of them that falls on
+  // rendered pixels the depth shows occluded (the occlusion-aware cues leave those out).
+  int rendered = 0, outside = 0, observed = 0, both = 0;
+  double color_inside = 0.0, color_outside = 0.0;
+  int occluded = 0, occluded_observed = 0;
+  double occluded_color = 0.0;
   for (int j = 0; j < render.mask.rows; ++j) {
     const int y = static_cast<int>(std::floor((render.roi_scaled.y + j + 0.5) / s));
     if (y < 0 || y >= frame.intrinsics.height) continue;
@@ -81,44 +82,43 @@ RankScore Ranker::Score(const Frame& frame, const MaskRender& render,
       const double pf = histograms.initialized()
                             ? histograms.ForegroundPosterior(frame.rgb.at<cv::Vec3b>(y, x))
                             : 0.5;
-      bool occluded = false;
-      if (in_render) {
-        const float rendered_depth = render.depth.at<float>(j, i);
-        const float measured = frame.depth.empty() ? 0.0f : frame.depth.at<float>(y, x);
-        occluded = measured > 0.0f && measured < rendered_depth - options_.occlusion_delta;
-        if (measured > 0.0f && !occluded) {
-          ++compared;
-          if (std::abs(measured - rendered_depth) < tau) ++inliers;
-          if (measured > rendered_depth + std::max(options_.occlusion_delta, tau)) ++behind;
-        }
-      }
       const bool in_observed =
           observed_mask.empty() ? pf > 0.5 : observed_mask.at<uchar>(y, x) != 0;
-      for (int k = 0; k < 2; ++k) {
-        if (k == 1 && occluded) continue;  // an occluded rendered pixel is neither inside nor outside
-        Sums& sum = sums[k];
-        if (in_render) {
-          ++sum.inside;
-          sum.color_inside += pf;
-        } else {
-          ++sum.outside;
-          sum.color_outside += pf;
-        }
-        sum.rendered += in_render;
-        sum.observed += in_observed;
-        sum.both += in_render && in_observed;
+      observed += in_observed;
+      if (!in_render) {
+        ++outside;
+        color_outside += pf;
+        continue;
+      }
+      ++rendered;
+      color_inside += pf;
+      both += in_observed;
+      const float rendered_depth = render.depth.at<float>(j, i);
+      const float measured = frame.depth.empty() ? 0.0f : frame.depth.at<float>(y, x);
+      if (measured > 0.0f && measured < rendered_depth - options_.occlusion_delta) {
+        ++occluded;
+        occluded_observed += in_observed;
+        occluded_color += pf;
+      } else if (measured > 0.0f) {
+        ++compared;
+        if (std::abs(measured - rendered_depth) < tau) ++inliers;
+        if (measured > rendered_depth + std::max(options_.occlusion_delta, tau)) ++behind;
       }
     }
   }
   score.compared_pixels = compared;
   score.depth_inliers = compared > 0 ? double(inliers) / compared : 0.0;
   score.free_space = compared > 0 ? double(behind) / compared : 0.0;
-  score.visible_share = sums[0].rendered > 0 ? double(sums[1].rendered) / sums[0].rendered : 0.0;
-  const Sums& used = sums[options_.occlusion_aware && score.visible_share >= options_.min_visible_share ? 1 : 0];
-  const int either = used.rendered + used.observed - used.both;
-  score.silhouette = either > 0 ? double(used.both) / either : 0.0;
-  score.color = (used.inside > 0 ? used.color_inside / used.inside : 0.0) -
-                (used.outside > 0 ? used.color_outside / used.outside : 0.0);
+  score.visible_share = rendered > 0 ? double(rendered - occluded) / rendered : 0.0;
+  if (options_.occlusion_aware && score.visible_share >= options_.min_visible_share) {
+    rendered -= occluded;
+    observed -= occluded_observed;
+    both -= occluded_observed;
+    color_inside -= occluded_color;
+  }
+  const int either = rendered + observed - both;
+  score.silhouette = either > 0 ? double(both) / either : 0.0;
+  score.color = (rendered > 0 ? color_inside / rendered : 0.0) - (outside > 0 ? color_outside / outside : 0.0);
   score.score = RankerScore(options_, {score.depth_inliers, score.free_space, score.silhouette, score.color});
   return score;
 }
