@@ -61,8 +61,8 @@ std::vector<double> SmoothedStepForeground(const PoseRefinerOptions& options) {
 
 /// Region correspondences of the view's contour points at `pose` on pyramid `level`, appended to
 /// `lines`; returns the sum of |target offset| (pixels) over them.
-double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const ModelView& view, int level,
-                                 const std::vector<double>& step_foreground,
+double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const ModelView& view, int scale,
+                                 double sigma, const std::vector<double>& step_foreground,
                                  const PoseRefinerOptions& options, const ColorHistograms& histograms,
                                  std::vector<LineCorrespondence>* lines) {
   const Intrinsics& k = frame.intrinsics;
@@ -72,8 +72,6 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
   std::vector<double> segment_foreground(segments);
   std::vector<double> likelihood(distribution_length);
   double offset_sum = 0.0;
-  const int scale = options.region_scales[level];
-  const double sigma = options.region_sigmas[level];
   const Eigen::Vector3d camera_in_obj = pose.Inverse().translation;
   for (size_t i = 0; i < view.contour_points.size(); ++i) {
     if (!view.IsSilhouetteFrom(i, camera_in_obj)) continue;
@@ -296,6 +294,9 @@ void PoseRefinerOptions::Check(const std::string& source) const {
     throw InputError(source, "step_amplitude", "expected a number in (0, 0.5)");
   }
   if (!(step_slope > 0.0)) throw InputError(source, "step_slope", "expected > 0");
+  if (!(region_scale_reference_px >= 0.0 && std::isfinite(region_scale_reference_px))) {
+    throw InputError(source, "region_scale_reference_px", "expected a number >= 0 (0: fixed scales)");
+  }
   if (!(histogram_rate >= 0.0 && histogram_rate <= 1.0)) {
     throw InputError(source, "histogram_rate", "expected a number in [0, 1]");
   }
@@ -325,6 +326,7 @@ nlohmann::json PoseRefinerOptions::ToJson() const {
           {"step_amplitude", step_amplitude},
           {"step_slope", step_slope},
           {"histogram_rate", histogram_rate},
+          {"region_scale_reference_px", region_scale_reference_px},
           {"use_depth", use_depth},
           {"depth_windows", depth_windows},
           {"depth_stride", depth_stride},
@@ -357,6 +359,7 @@ PoseRefinerOptions PoseRefinerOptions::FromJson(const nlohmann::json& json,
   reader.Read("step_amplitude", options.step_amplitude);
   reader.Read("step_slope", options.step_slope);
   reader.Read("histogram_rate", options.histogram_rate);
+  reader.Read("region_scale_reference_px", options.region_scale_reference_px);
   reader.Read("use_depth", options.use_depth);
   reader.Read("depth_windows", options.depth_windows);
   reader.Read("depth_stride", options.depth_stride);
@@ -440,6 +443,20 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
   const bool use_depth = options_.use_depth && !frame.depth.empty();
   const int levels = static_cast<int>(options_.region_scales.size());
   const std::vector<double> step_foreground = SmoothedStepForeground(options_);
+  // Line segments in proportion to the object's image size below region_scale_reference_px.
+  double footprint_factor = 1.0;
+  const Eigen::Vector3d center_in_cam = initial_cam_from_obj * model_->center_in_obj();
+  if (options_.region_scale_reference_px > 0.0 && center_in_cam.z() > 0.0) {
+    const double footprint_px = 2.0 * frame.intrinsics.fx * model_->bounding_radius() / center_in_cam.z();
+    footprint_factor = std::min(1.0, footprint_px / options_.region_scale_reference_px);
+  }
+  result.region_scale_factor = footprint_factor;
+  std::vector<int> scales(levels);
+  std::vector<double> sigmas(levels);
+  for (int l = 0; l < levels; ++l) {
+    scales[l] = std::max(1, static_cast<int>(std::lround(options_.region_scales[l] * footprint_factor)));
+    sigmas[l] = options_.region_sigmas[l];
+  }
 
   Rigid3d pose = initial_cam_from_obj;
   std::vector<LineCorrespondence> lines;
@@ -460,7 +477,7 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     lines.clear();
     double offset_sum = 0.0;
     if (use_region) {
-      offset_sum = FindRegionCorrespondences(frame, pose, view, level, step_foreground, options_,
+      offset_sum = FindRegionCorrespondences(frame, pose, view, scales[level], sigmas[level], step_foreground, options_,
                                              histograms_, &lines);
     }
     result.stage_ms["correspondence_region"] += MillisecondsSince(start);

@@ -27,6 +27,11 @@ struct PoseRefinerOptions {
   double step_amplitude = 0.43;  ///< ICG's smoothed step: h_f(x) = 0.5 - a tanh(x / (2 s))
   double step_slope = 0.5;       ///< s, in segments
   double histogram_rate = 0.2;   ///< colour-model blending per UpdateAppearance
+  /// Footprint-adapted lines: when the object's image diameter (from the initial pose) is below
+  /// this many pixels, every level's scale is multiplied by diameter / this (rounded, at least
+  /// 1 px), so a line spans the same share of a small object as of a large one. 0: fixed scales.
+  /// Chosen on the dev preset (docs/tracker.md, "Footprint-adapted lines").
+  double region_scale_reference_px = 100.0;
 
   // Depth modality: point-to-plane against observed depth.
   bool use_depth = true;
@@ -74,6 +79,8 @@ struct RefineResult {
   bool converged = false;        ///< last finest-level step below the tolerances
   int iterations = 0;            ///< correspondence iterations used
   int view_index = -1;           ///< viewpoint-model view of the final pose
+  /// The factor on every level's line scale (PoseRefinerOptions::region_scale_reference_px).
+  double region_scale_factor = 1.0;
   int region_lines = 0;          ///< valid correspondence lines at the last iteration
   int depth_points = 0;          ///< depth correspondences at the last iteration
   double region_mean_offset_px = 0.0;  ///< mean |contour offset| of the last lines, pixels

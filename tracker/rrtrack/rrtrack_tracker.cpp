@@ -100,6 +100,9 @@ void RRTrackOptions::Check(const std::string& source) const {
   CheckRule(support_accept, source, "support_accept");
   if (!(snap_min_area_px >= 0.0)) throw InputError(source, "snap_min_area_px", "expected >= 0");
   if (!(lost_min_area_px >= 0.0)) throw InputError(source, "lost_min_area_px", "expected >= 0");
+  if (!(lost_below_score >= 0.0 && lost_below_score < 1.0)) {
+    throw InputError(source, "lost_below_score", "expected a number in [0, 1) (0: no bound)");
+  }
   if (stagnation_window < 1) throw InputError(source, "stagnation_window", "expected >= 1");
   if (!(stagnation_rotation_deg > 0.0)) throw InputError(source, "stagnation_rotation_deg", "expected > 0");
   if (!(stagnation_translation_diameters > 0.0)) {
@@ -174,6 +177,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"support_accept", support_accept.ToJson()},
           {"snap_min_area_px", snap_min_area_px},
           {"lost_min_area_px", lost_min_area_px},
+          {"lost_below_score", lost_below_score},
           {"stagnation_window", stagnation_window},
           {"stagnation_rotation_deg", stagnation_rotation_deg},
           {"stagnation_translation_diameters", stagnation_translation_diameters},
@@ -256,6 +260,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   rule("support_accept", options.support_accept);
   reader.Read("snap_min_area_px", options.snap_min_area_px);
   reader.Read("lost_min_area_px", options.lost_min_area_px);
+  reader.Read("lost_below_score", options.lost_below_score);
   reader.Read("stagnation_window", options.stagnation_window);
   reader.Read("stagnation_rotation_deg", options.stagnation_rotation_deg);
   reader.Read("stagnation_translation_diameters", options.stagnation_translation_diameters);
@@ -510,9 +515,15 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   const Rigid3d& pose = best.refined.cam_from_obj;
   const double p = best.agreement.precision, s = best.agreement.support;
 
-  // Loss and stagnation (Eq. 8-9).
+  start = TimingClock::now();
+  const RankScore rank = ranker_.Score(frame, best.render, refiner_.histograms(), observed.mask);
+  Charge(result.module_ms, "rank", start);
+  result.score = rank.score;
+
+  // Loss and stagnation (Eq. 8-9), and the ranker's verdict (not in the paper).
+  const bool implausible = rank.score < options_.lost_below_score;
   const bool lost = p < Threshold(precision_, options_.precision_floor) ||
-                    observed.area < options_.lost_min_area_px;
+                    observed.area < options_.lost_min_area_px || implausible;
   bool stagnant = false;
   if (static_cast<int>(history_.size()) > options_.stagnation_window) {
     const Rigid3d& old = history_[history_.size() - 1 - options_.stagnation_window];
@@ -555,11 +566,6 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
       Charge(result.module_ms, "appearance", start);
     }
   }
-  start = TimingClock::now();
-  const RankScore rank = ranker_.Score(frame, best.render, refiner_.histograms(), observed.mask);
-  Charge(result.module_ms, "rank", start);
-  result.score = rank.score;
-
   history_.push_back(pose);
   while (static_cast<int>(history_.size()) > options_.stagnation_window + 1) history_.pop_front();
   result.signals.update({{"P", p},
@@ -569,6 +575,7 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
                          {"tau_track", tau_track},
                          {"snapped", snapped},
                          {"lost", lost},
+                         {"implausible", implausible},
                          {"stagnant", stagnant},
                          {"converged", best.refined.converged},
                          {"refinement_rejected", refinement_rejected},

@@ -63,8 +63,11 @@ struct TrialStats {
   double worst_translation = 0.0;
 };
 
+/// `distance_factor` moves every pose that many times farther from the camera (a smaller image);
+/// perturbations are then up to 10 degrees and 2 cm times the factor.
 TrialStats RunTrials(const TestAsset& asset, const SensorModel& sensor, double max_translation_error,
-                     double max_rotation_error, uint64_t seed) {
+                     double max_rotation_error, uint64_t seed, const PoseRefinerOptions& options = {},
+                     double distance_factor = 1.0) {
   ViewpointModelOptions model_options;
   model_options.n_divides = 3;
   model_options.image_size = 160;
@@ -77,12 +80,13 @@ TrialStats RunTrials(const TestAsset& asset, const SensorModel& sensor, double m
   TrialStats stats;
   const int poses = 10, perturbations = 20;
   for (int p = 0; p < poses; ++p) {
-    const Rigid3d truth = testing::RandomTestPose(rng);
+    Rigid3d truth = testing::RandomTestPose(rng);
+    truth.translation *= distance_factor;
     const testing::TestView view = scene.Render(truth, intrinsics, sensor, DeriveSeed(seed, p));
-    PoseRefiner refiner(model, asset.info.diameter);
+    PoseRefiner refiner(model, asset.info.diameter, options);
     refiner.InitializeAppearance(view.frame, view.visible_mask);
     for (int i = 0; i < perturbations; ++i) {
-      const Rigid3d initial = testing::Perturb(truth, 10.0 * M_PI / 180.0, 0.02, rng);
+      const Rigid3d initial = testing::Perturb(truth, 10.0 * M_PI / 180.0, 0.02 * distance_factor, rng);
       const RefineResult result = refiner.Refine(view.frame, initial);
       const PoseErrors errors = Errors(asset, points, result.cam_from_obj, truth);
       ++stats.trials;
@@ -124,6 +128,46 @@ TEST_CASE("PoseRefiner converges on tof-sensor renders of every procedural asset
   }
 }
 
+// Footprint-adapted lines (region_scale_reference_px): the lines shrink with the object's image
+// diameter below the reference and not above it. On these clean synthetic scenes (one object on a
+// plain background) shorter lines buy no precision, so the trials at three times the distance
+// (image diameters of about 25-40 px, stereo depth) only check that they still converge nearly as
+// often; the gain is on the benchmark's cluttered frames (docs/results.md).
+TEST_CASE("PoseRefiner scales its lines to the object's image size below the reference", "[pose_refiner]") {
+  const TestAsset asset = testing::ProceduralAssets()[0];
+  ViewpointModelOptions model_options;
+  model_options.n_divides = 1;
+  model_options.image_size = 96;
+  auto model = std::make_shared<const ViewpointModel>(ViewpointModel::Build(asset.mesh, model_options));
+  PoseRefinerOptions adapted;
+  adapted.region_scale_reference_px = 100.0;
+  PoseRefinerOptions fixed;
+  fixed.region_scale_reference_px = 0.0;
+  const Intrinsics k = testing::TestIntrinsics();
+  Frame frame;
+  frame.intrinsics = k;
+  frame.depth = cv::Mat(k.height, k.width, CV_32F, cv::Scalar(0));
+  const double diameter = 2.0 * model->bounding_radius();
+  for (const double image_diameter_px : {20.0, 50.0, 100.0, 200.0}) {
+    const double z = k.fx * diameter / image_diameter_px;
+    const Rigid3d pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, z) - model->center_in_obj());
+    INFO("image diameter " << image_diameter_px << " px");
+    CHECK(PoseRefiner(model, asset.info.diameter, adapted).Refine(frame, pose).region_scale_factor ==
+          Approx(std::min(1.0, image_diameter_px / 100.0)).epsilon(1e-6));
+    CHECK(PoseRefiner(model, asset.info.diameter, fixed).Refine(frame, pose).region_scale_factor == 1.0);
+  }
+
+  SensorModel stereo;
+  stereo.kind = SensorModel::Kind::kStereo;
+  for (const TestAsset& a : testing::ProceduralAssets()) {
+    const TrialStats fixed_stats = RunTrials(a, stereo, 0.01, 3.0 * M_PI / 180.0, 13, fixed, 3.0);
+    const TrialStats adapted_stats = RunTrials(a, stereo, 0.01, 3.0 * M_PI / 180.0, 13, adapted, 3.0);
+    INFO(a.name << ": within 1 cm and 3 deg, fixed " << fixed_stats.successes << ", adapted "
+                << adapted_stats.successes << " of " << adapted_stats.trials);
+    CHECK(adapted_stats.successes >= 0.85 * fixed_stats.successes);
+  }
+}
+
 TEST_CASE("PoseRefiner without colour model or depth returns the initial pose flagged", "[pose_refiner]") {
   const TestAsset asset = testing::ProceduralAssets()[0];
   ViewpointModelOptions model_options;
@@ -154,6 +198,9 @@ TEST_CASE("PoseRefinerOptions rejects unknown keys and inconsistent levels", "[p
   CHECK(PoseRefinerOptions::FromJson({{"depth_noise_quadratic", 0.002}}, "config.json").depth_noise_quadratic == 0.002);
   CHECK_THROWS_WITH(PoseRefinerOptions::FromJson({{"depth_noise_quadratic", -1.0}}, "config.json"),
                     Catch::Contains("depth_noise_quadratic"));
+  CHECK(PoseRefinerOptions::FromJson({{"region_scale_reference_px", 80.0}}, "config.json").region_scale_reference_px == 80.0);
+  CHECK_THROWS_WITH(PoseRefinerOptions::FromJson({{"region_scale_reference_px", -1.0}}, "config.json"),
+                    Catch::Contains("region_scale_reference_px"));
 }
 
 }  // namespace

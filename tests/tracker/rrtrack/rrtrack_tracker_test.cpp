@@ -168,6 +168,27 @@ TEST_CASE("rrtrack's detector and depth proposals find the object where it reapp
   }
 }
 
+TEST_CASE("rrtrack declares a pose lost when the ranker scores it below lost_below_score", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const Sequence sequence = VanishAndReappear(asset, 2, 0, 0);
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+  // The default bound lets the correct poses of slow motion through (the test above); a bound
+  // above any score the ranker gives declares the first frame lost, and says why.
+  for (const double bound : {0.0, 0.999999}) {
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["lost_below_score"] = bound;
+    const TrackerFactory factory(config, "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    const TrackResult result = tracker->Track(sequence.views[1].frame);
+    INFO("bound " << bound << " score " << result.score << " signals " << result.signals.dump());
+    CHECK(result.signals.at("implausible").get<bool>() == (bound > 0.0));
+    CHECK((result.state == TrackState::kLost) == (bound > 0.0));
+  }
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"lost_below_score", 1.0}}, "config.json"),
+                    Catch::Contains("lost_below_score"));
+}
+
 TEST_CASE("rrtrack without recovery never leaves local tracking", "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const Sequence sequence = VanishAndReappear(asset, 3, 4, 2);
