@@ -56,6 +56,14 @@ PoseErrors Errors(const TestAsset& asset, const std::vector<Eigen::Vector3d>& po
   return errors;
 }
 
+/// A coarse viewpoint model (42 views) for the cases that need a model but not its precision.
+std::shared_ptr<const ViewpointModel> CoarseModel(const TestAsset& asset) {
+  ViewpointModelOptions model_options;
+  model_options.n_divides = 1;
+  model_options.image_size = 96;
+  return std::make_shared<const ViewpointModel>(ViewpointModel::Build(asset.mesh, model_options));
+}
+
 struct TrialStats {
   int trials = 0;
   int successes = 0;
@@ -135,10 +143,7 @@ TEST_CASE("PoseRefiner converges on tof-sensor renders of every procedural asset
 // often; the gain is on the benchmark's cluttered frames (docs/results.md).
 TEST_CASE("PoseRefiner scales its lines to the object's image size below the reference", "[pose_refiner]") {
   const TestAsset asset = testing::ProceduralAssets()[0];
-  ViewpointModelOptions model_options;
-  model_options.n_divides = 1;
-  model_options.image_size = 96;
-  auto model = std::make_shared<const ViewpointModel>(ViewpointModel::Build(asset.mesh, model_options));
+  const std::shared_ptr<const ViewpointModel> model = CoarseModel(asset);
   PoseRefinerOptions adapted;
   adapted.region_scale_reference_px = 100.0;
   PoseRefinerOptions fixed;
@@ -170,10 +175,7 @@ TEST_CASE("PoseRefiner scales its lines to the object's image size below the ref
 
 TEST_CASE("PoseRefiner without colour model or depth returns the initial pose flagged", "[pose_refiner]") {
   const TestAsset asset = testing::ProceduralAssets()[0];
-  ViewpointModelOptions model_options;
-  model_options.n_divides = 1;
-  model_options.image_size = 96;
-  auto model = std::make_shared<const ViewpointModel>(ViewpointModel::Build(asset.mesh, model_options));
+  const std::shared_ptr<const ViewpointModel> model = CoarseModel(asset);
   PoseRefiner refiner(model, asset.info.diameter);
   Frame frame;
   frame.intrinsics = testing::TestIntrinsics();
