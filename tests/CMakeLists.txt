@@ -40,3 +40,9 @@ add_test(NAME architecture/include_boundaries
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DTABLE=${PROJECT_BINARY_DIR}/rrbench_rooms_table.cmake
           -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
+
+# The fuzz targets' corpus replays, fuzz_replay/<target> (with RRBENCH_FUZZ=ON the top level adds
+# the folder for the libFuzzer binaries instead).
+if(NOT RRBENCH_FUZZ)
+  add_subdirectory(fuzz)
+endif()

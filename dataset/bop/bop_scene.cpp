@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -43,6 +44,21 @@ Eigen::Matrix3d ReadRotation(const JsonReader& reader, int& projected) {
   const FileRotation checked = CheckFileRotation(rotation, reader.file(), reader.path());
   if (checked.projected) ++projected;
   return checked.rotation;
+}
+
+// A box [x, y, width, height] in pixels: four integers (an integer written as a float, 20.0, is
+// one) in the int range.
+std::array<int, 4> ReadBox(const JsonReader& reader) {
+  const std::vector<double> values = reader.Numbers(4);
+  std::array<int, 4> box{};
+  for (int k = 0; k < 4; ++k) {
+    if (values[k] != std::floor(values[k]) || values[k] < std::numeric_limits<int>::min() ||
+        values[k] > std::numeric_limits<int>::max()) {
+      reader.Fail("expected an array of 4 integers (pixels)");
+    }
+    box[k] = static_cast<int>(values[k]);
+  }
+  return box;
 }
 
 Eigen::Vector3d ReadMillimetres(const JsonReader& reader) {
@@ -189,12 +205,8 @@ std::map<int, std::vector<GtInfo>> ReadGtInfoJson(const fs::path& info_path,
     for (size_t i = 0; i < list.Size(); ++i) {
       const JsonReader entry = list[i];
       GtInfo info;
-      const std::vector<double> bbox_obj = entry["bbox_obj"].Numbers(4);
-      const std::vector<double> bbox_visib = entry["bbox_visib"].Numbers(4);
-      for (int k = 0; k < 4; ++k) {
-        info.bbox_obj[k] = static_cast<int>(bbox_obj[k]);
-        info.bbox_visib[k] = static_cast<int>(bbox_visib[k]);
-      }
+      info.bbox_obj = ReadBox(entry["bbox_obj"]);
+      info.bbox_visib = ReadBox(entry["bbox_visib"]);
       info.px_count_all = entry["px_count_all"].Int();
       info.px_count_valid = entry["px_count_valid"].Int();
       info.px_count_visib = entry["px_count_visib"].Int();

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "dataset/core/json_io.h"
+
 
 namespace rrbench {
 namespace {
@@ -67,13 +69,16 @@ nlohmann::ordered_json Distribution::ToJson() const {
   return {{"count", count}, {"p10", p10}, {"median", median}, {"p90", p90}, {"max", max}};
 }
 
-Distribution Distribution::FromJson(const nlohmann::json& json) {
+Distribution Distribution::FromJson(const nlohmann::json& json, const std::string& source, const std::string& path) {
+  const JsonReader reader(json, source, path);
+  reader.ExpectObject();
   Distribution distribution;
-  distribution.count = json.at("count").get<int>();
-  distribution.p10 = json.at("p10").get<double>();
-  distribution.median = json.at("median").get<double>();
-  distribution.p90 = json.at("p90").get<double>();
-  distribution.max = json.at("max").get<double>();
+  distribution.count = reader["count"].Int();
+  if (distribution.count < 0) reader["count"].Fail("expected a count >= 0");
+  distribution.p10 = reader["p10"].Number();
+  distribution.median = reader["median"].Number();
+  distribution.p90 = reader["p90"].Number();
+  distribution.max = reader["max"].Number();
   return distribution;
 }
 
@@ -85,13 +90,18 @@ nlohmann::ordered_json MotionProfile::ToJson() const {
           {"visib_fract", visib_fract.ToJson()}};
 }
 
-MotionProfile MotionProfile::FromJson(const nlohmann::json& json) {
+MotionProfile MotionProfile::FromJson(const nlohmann::json& json, const std::string& source, const std::string& path) {
+  const JsonReader reader(json, source, path);
+  reader.ExpectObject();
+  auto distribution = [&](const char* key) {
+    return Distribution::FromJson(reader[key].value(), source, reader[key].path());
+  };
   MotionProfile profile;
-  profile.rotation_deg = Distribution::FromJson(json.at("rotation_deg"));
-  profile.translation_m = Distribution::FromJson(json.at("translation_m"));
-  profile.image_motion_px = Distribution::FromJson(json.at("image_motion_px"));
-  profile.box_px = Distribution::FromJson(json.at("box_px"));
-  profile.visib_fract = Distribution::FromJson(json.at("visib_fract"));
+  profile.rotation_deg = distribution("rotation_deg");
+  profile.translation_m = distribution("translation_m");
+  profile.image_motion_px = distribution("image_motion_px");
+  profile.box_px = distribution("box_px");
+  profile.visib_fract = distribution("visib_fract");
   return profile;
 }
 
@@ -174,8 +184,24 @@ nlohmann::ordered_json BenchmarkMotionProfiles(const fs::path& bench_dir, const 
   const bool stored = std::all_of(info.families.begin(), info.families.end(),
                                   [](const FamilyInfo& family) { return family.extra.contains("motion_profile"); });
   if (!stored) return ComputeMotionProfiles(bench_dir, info);
+  // The stored profiles are checked as the generator writes them (a family profile with an
+  // "episodes" list of scene_id, episode_id, obj_id and a profile each), so that a corrupt or
+  // hand-edited benchmark.json is one InputError, not a crash in whatever prints them.
+  const std::string file = (bench_dir / "benchmark.json").string();
   Json profiles = Json::object();
-  for (const FamilyInfo& family : info.families) profiles[family.name] = family.extra.at("motion_profile");
+  for (size_t i = 0; i < info.families.size(); ++i) {
+    const FamilyInfo& family = info.families[i];
+    const nlohmann::json& stored = family.extra.at("motion_profile");
+    const JsonReader profile(stored, file, "families[" + std::to_string(i) + "].motion_profile");
+    MotionProfile::FromJson(stored, file, profile.path());
+    const JsonReader episodes = profile["episodes"];
+    for (size_t e = 0; e < episodes.Size(); ++e) {
+      const JsonReader episode = episodes[e];
+      for (const char* key : {"scene_id", "episode_id", "obj_id"}) episode[key].Int();
+      MotionProfile::FromJson(episode.value(), file, episode.path());
+    }
+    profiles[family.name] = stored;
+  }
   return profiles;
 }
 

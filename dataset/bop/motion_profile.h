@@ -19,7 +19,10 @@ struct Distribution {
 
   static Distribution Of(std::vector<double> values);
   nlohmann::ordered_json ToJson() const;
-  static Distribution FromJson(const nlohmann::json& json);
+  /// Reads ToJson's object; throws InputError naming `source` and the key path `path` when a
+  /// member is missing or ill-typed (count an integer >= 0, the others finite numbers).
+  static Distribution FromJson(const nlohmann::json& json, const std::string& source = "motion profile",
+                               const std::string& path = "");
 };
 
 /// How an object moves in the camera over the frames of its episodes (docs/scenarios.md,
@@ -35,7 +38,10 @@ struct MotionProfile {
   Distribution rotation_deg, translation_m, image_motion_px, box_px, visib_fract;
 
   nlohmann::ordered_json ToJson() const;
-  static MotionProfile FromJson(const nlohmann::json& json);
+  /// Reads ToJson's object (five distributions; other members are ignored); throws InputError
+  /// naming `source` and the key path.
+  static MotionProfile FromJson(const nlohmann::json& json, const std::string& source = "motion profile",
+                                const std::string& path = "");
 };
 
 /// The raw per-frame values behind a MotionProfile, so that episodes pool into families.
@@ -56,7 +62,8 @@ MotionSamples EpisodeMotion(const BopScene& scene, const EpisodeInfo& episode);
 nlohmann::ordered_json ComputeMotionProfiles(const std::filesystem::path& bench_dir, const BenchmarkInfo& info);
 
 /// The profiles benchmark.json holds (each family's "motion_profile", written by the generator),
-/// or ComputeMotionProfiles when a benchmark made before the profile existed has none.
+/// or ComputeMotionProfiles when a benchmark made before the profile existed has none. Throws
+/// InputError naming benchmark.json and the key path when a stored profile is not as written.
 nlohmann::ordered_json BenchmarkMotionProfiles(const std::filesystem::path& bench_dir, const BenchmarkInfo& info);
 
 /// The profiles as Markdown tables: one row per family, then one per episode.

@@ -218,6 +218,9 @@ Preset ReadPreset(const std::filesystem::path& path) {
   preset.seed = root["seed"].UInt64();
   const JsonReader families = root["families"];
   if (families.Size() == 0) families.Fail("expected at least one family");
+  // Scene ids number the videos of all families from 1 and name folders with six digits.
+  constexpr size_t kMaxVideos = 999999;
+  size_t total_videos = 0;
   for (size_t i = 0; i < families.Size(); ++i) {
     const JsonReader entry = families[i];
     entry.RejectUnknownKeys({"script", "videos"});
@@ -232,9 +235,14 @@ Preset ReadPreset(const std::filesystem::path& path) {
       if (other.script.family == family.script.family) entry["script"].Fail("expected one entry per family");
     }
     const JsonReader videos = entry["videos"];
+    const size_t earlier_videos = total_videos;
     if (videos.value().is_number_integer()) {
       const int count = videos.Int();
       if (count < 1) videos.Fail("expected at least one video");
+      if (static_cast<size_t>(count) > kMaxVideos - earlier_videos) {
+        videos.Fail("expected at most " + std::to_string(kMaxVideos) + " videos in all (six-digit scene ids), " +
+                    std::to_string(earlier_videos) + " before this family");
+      }
       family.videos.resize(count);
     } else {
       if (videos.Size() == 0) videos.Fail("expected at least one video");
@@ -250,7 +258,12 @@ Preset ReadPreset(const std::filesystem::path& path) {
         if (video.variant < 0) spec["variant"].Fail("expected a non-negative integer");
         family.videos.push_back(video);
       }
+      if (family.videos.size() > kMaxVideos - earlier_videos) {
+        videos.Fail("expected at most " + std::to_string(kMaxVideos) + " videos in all (six-digit scene ids), " +
+                    std::to_string(earlier_videos) + " before this family");
+      }
     }
+    total_videos += family.videos.size();
     preset.families.push_back(std::move(family));
   }
   return preset;

@@ -123,7 +123,8 @@ struct Preset {
 /// key path. Throws InputError.
 ScenarioScript ReadScenarioScript(const std::filesystem::path& path);
 
-/// Reads a preset and the scripts it names (paths relative to the preset's folder).
+/// Reads a preset and the scripts it names (paths relative to the preset's folder); at most
+/// 999999 videos in all (scene ids have six digits). Throws InputError naming the file and key path.
 Preset ReadPreset(const std::filesystem::path& path);
 
 /// The preset file for `name_or_path`: "mini", "dev" and "full" resolve to the installed scenes/

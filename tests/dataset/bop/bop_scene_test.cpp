@@ -272,6 +272,21 @@ TEST_CASE("A broken scene folder gets an error naming the file and the field", "
     const std::string message = ErrorOf([&] { ReadBopScene(scene_dir); });
     CHECK_THAT(message, Catch::Contains("scene_gt_info.json") && Catch::Contains("one per scene_gt.json entry"));
   }
+  // Issue 16 (docs/fuzzing.md): a box value out of the int range was cast to int, which is
+  // undefined behaviour (UBSan: float-cast-overflow); a fraction was silently truncated.
+  SECTION("scene_gt_info.json with a box value that is no integer pixel count") {
+    nlohmann::json info = nlohmann::json::parse(std::ifstream(scene_dir / "scene_gt_info.json"));
+    for (const double value : {1e300, -3e9, 2.5}) {
+      info["0"][1]["bbox_visib"][2] = value;
+      Overwrite(scene_dir / "scene_gt_info.json", info.dump());
+      const std::string message = ErrorOf([&] { ReadBopScene(scene_dir); });
+      CHECK_THAT(message, Catch::Contains("scene_gt_info.json") && Catch::Contains("0[1].bbox_visib") &&
+                              Catch::Contains("integers"));
+    }
+    info["0"][1]["bbox_visib"][2] = 10.0;  // an integer written as a float is one
+    Overwrite(scene_dir / "scene_gt_info.json", info.dump());
+    CHECK(ReadBopScene(scene_dir).gt_info.at(0)[1].bbox_visib[2] == 10);
+  }
 }
 
 TEST_CASE("A BOP scene without width and height takes the size from the dataset or the images", "[bop_scene]") {

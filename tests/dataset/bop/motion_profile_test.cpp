@@ -2,6 +2,10 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
+
+#include "dataset/core/input_error.h"
+#include "support/temporary_directory.h"
 
 namespace rrbench {
 namespace {
@@ -47,6 +51,14 @@ BopScene MovingScene() {
   return scene;
 }
 
+nlohmann::ordered_json MovingSceneProfile() {
+  EpisodeInfo episode;
+  episode.gt_index = 1;
+  episode.first_image = 2;
+  episode.last_image = 9;
+  return EpisodeMotion(MovingScene(), episode).Profile().ToJson();
+}
+
 TEST_CASE("An episode's motion is measured in the camera between consecutive images", "[motion_profile]") {
   const BopScene scene = MovingScene();
   EpisodeInfo episode;
@@ -75,6 +87,48 @@ TEST_CASE("An episode's motion is measured in the camera between consecutive ima
   const MotionProfile still = EpisodeMotion(scene, episode).Profile();
   CHECK(still.rotation_deg.max == Approx(0.0).margin(1e-6));
   CHECK(still.image_motion_px.max == 0.0);
+}
+
+// Issue 16 (docs/fuzzing.md): the profiles stored in benchmark.json were printed (`rrbench run`)
+// without a check, so a profile with a member missing or of another type ended in an nlohmann
+// exception (or undefined behaviour: const operator[] of a missing key) instead of an InputError.
+TEST_CASE("Stored motion profiles of benchmark.json are checked before they are printed", "[motion_profile]") {
+  testing::TemporaryDirectory bench;
+  const nlohmann::ordered_json profile = MovingSceneProfile();
+  nlohmann::ordered_json episode = profile;
+  episode["scene_id"] = 1;
+  episode["episode_id"] = 0;
+  episode["obj_id"] = 2;
+  nlohmann::ordered_json stored = profile;
+  stored["episodes"] = nlohmann::ordered_json::array({episode});
+  nlohmann::ordered_json document = {
+      {"format_version", 1}, {"preset", "p"}, {"seed", 1}, {"generator_version", "0"},
+      {"families", {{{"name", "franka"}, {"scene_ids", {1}}, {"obj_ids", {2}}, {"videos", 1}, {"episodes", 1},
+                     {"events", 0}, {"motion_profile", stored}}}}};
+  auto write = [&](const nlohmann::ordered_json& value) { std::ofstream(bench / "benchmark.json") << value.dump(); };
+  auto print = [&] { return MotionProfilesToMarkdown(BenchmarkMotionProfiles(bench.path(), ReadBenchmarkInfo(bench.path()))); };
+  write(document);
+  CHECK_THAT(print(), Catch::Contains("| franka | 2.0 / 2.0 / 2.0 |") && Catch::Contains("| franka 1 obj 2 |"));
+
+  auto broken = [&](const std::string& expected, auto&& edit) {
+    nlohmann::ordered_json copy = document;
+    edit(copy["families"][0]["motion_profile"]);
+    write(copy);
+    try {
+      print();
+      FAIL("expected an InputError");
+    } catch (const InputError& error) {
+      CHECK_THAT(error.what(), Catch::Contains("benchmark.json") && Catch::Contains(expected));
+    }
+  };
+  broken("families[0].motion_profile.rotation_deg: expected this key", [](auto& p) { p.erase("rotation_deg"); });
+  broken("families[0].motion_profile.box_px.p10: expected a number", [](auto& p) { p["box_px"]["p10"] = "x"; });
+  broken("families[0].motion_profile.visib_fract.count: expected a count", [](auto& p) { p["visib_fract"]["count"] = -1; });
+  broken("families[0].motion_profile.episodes: expected this key", [](auto& p) { p.erase("episodes"); });
+  broken("families[0].motion_profile.episodes[0].scene_id: expected an integer", [](auto& p) { p["episodes"][0]["scene_id"] = 1.5; });
+  broken("families[0].motion_profile.episodes[0].translation_m: expected an object",
+         [](auto& p) { p["episodes"][0]["translation_m"] = 3; });
+  broken("families[0].motion_profile: expected an object", [](auto& p) { p = 7; });
 }
 
 }  // namespace

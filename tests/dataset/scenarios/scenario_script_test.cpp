@@ -92,5 +92,23 @@ TEST_CASE("A preset naming a missing script or an unknown video key is refused",
   CHECK_THROWS_WITH(ReadPreset(temporary / "preset.json"), Catch::Contains("families[0].videos[0].variant"));
 }
 
+// Issue 16 (docs/fuzzing.md): a video count was taken as it was, so "videos": 2147483647 made
+// ReadPreset allocate that many video specs (std::bad_alloc or an out-of-memory, not an
+// InputError). Scene folders have six-digit ids: at most 999999 videos in all.
+TEST_CASE("A preset asking for more videos than scene ids exist is refused", "[scenario_script]") {
+  testing::TemporaryDirectory temporary;
+  std::ofstream(temporary / "dingo.json") << R"({"family": "dingo"})";
+  std::ofstream(temporary / "drone.json") << R"({"family": "drone"})";
+  auto read = [&](const std::string& families) {
+    std::ofstream(temporary / "preset.json", std::ios::trunc) << R"({"preset": "p", "seed": 1, "families": )" << families << "}";
+    return ReadPreset(temporary / "preset.json");
+  };
+  CHECK_THROWS_WITH(read(R"([{"script": "dingo.json", "videos": 2147483647}])"),
+                    Catch::Contains("families[0].videos") && Catch::Contains("at most 999999"));
+  CHECK_THROWS_WITH(read(R"([{"script": "dingo.json", "videos": 600000}, {"script": "drone.json", "videos": 400000}])"),
+                    Catch::Contains("families[1].videos") && Catch::Contains("at most 999999"));
+  CHECK(read(R"([{"script": "dingo.json", "videos": 3}, {"script": "drone.json", "videos": 2}])").families.at(1).videos.size() == 2);
+}
+
 }  // namespace
 }  // namespace rrbench
