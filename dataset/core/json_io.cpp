@@ -9,8 +9,45 @@
 
 namespace rrbench {
 
+namespace {
+
+// nlohmann parses without recursion but copies, compares and prints nested values recursively,
+// so a document nested a million deep (a few MB of brackets) would overflow the stack after it
+// parsed; no rrbench file nests more than a few levels.
+constexpr int kMaxJsonDepth = 256;
+
+// The deepest nesting of brackets outside strings in `text` (exact for valid JSON).
+int JsonDepth(const std::string& text) {
+  int depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+}  // namespace
+
 nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   const std::string text = ReadFileToString(path);
+  if (JsonDepth(text) > kMaxJsonDepth) {
+    throw InputError(path.string(), "",
+                     "expected JSON nested at most " + std::to_string(kMaxJsonDepth) + " levels deep");
+  }
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& error) {

@@ -33,6 +33,16 @@ void Mesh::Check(const std::string& source) const {
   check_size(normals.size(), "normals");
   check_size(colors.size(), "colors");
   check_size(uvs.size(), "uvs");
+  auto check_finite = [&](const auto& values, const char* name) {
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (!values[i].allFinite()) {
+        throw InputError(source, std::string(name) + " " + std::to_string(i), "expected finite values");
+      }
+    }
+  };
+  check_finite(normals, "normal");
+  check_finite(colors, "color");
+  check_finite(uvs, "uv");
   if (!texture.empty() && texture.type() != CV_8UC3) {
     throw InputError(source, "texture", "expected an 8-bit 3-channel image");
   }

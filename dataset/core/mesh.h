@@ -23,7 +23,7 @@ struct Mesh {
   cv::Mat texture;
 
   /// Throws InputError naming `source` when the mesh has no triangles, a non-finite vertex,
-  /// an index out of range, or an attribute array of the wrong length.
+  /// normal, colour or UV, an index out of range, or an attribute array of the wrong length.
   void Check(const std::string& source) const;
 };
 

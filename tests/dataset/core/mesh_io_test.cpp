@@ -748,6 +748,23 @@ TEST_CASE("LoadMesh turns bad files into one-line InputErrors naming the file", 
   }
 }
 
+// Issue 16 (docs/fuzzing.md, the mesh fuzz target's inputs): a NaN normal or colour in an OBJ (or
+// PLY) was kept, and only vertices were checked for finite values.
+TEST_CASE("LoadMesh refuses non-finite normals, colours and texture coordinates", "[mesh_io]") {
+  TemporaryDirectory dir;
+  WriteText(dir / "normal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn nan 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3\n");
+  WriteText(dir / "colour.obj", "v 0 0 0 nan 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0\nf 1 2 3\n");
+  WriteText(dir / "uv.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "property float u\nproperty float v\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+            "0 0 0 0 inf\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n");
+  CHECK_THROWS_WITH(LoadMesh(dir / "normal.obj"), Catch::Contains("normal.obj") && Catch::Contains("normal 0") &&
+                                                      Catch::Contains("finite"));
+  CHECK_THROWS_WITH(LoadMesh(dir / "colour.obj"), Catch::Contains("colour.obj") && Catch::Contains("color 0") &&
+                                                      Catch::Contains("finite"));
+  CHECK_THROWS_WITH(LoadMesh(dir / "uv.ply"), Catch::Contains("uv.ply") && Catch::Contains("uv 0") && Catch::Contains("finite"));
+}
+
 TEST_CASE("LoadMesh gives a valid mesh or an InputError for corrupted PLY files, never a crash",
           "[mesh_io]") {
   TemporaryDirectory dir;
