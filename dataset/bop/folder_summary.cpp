@@ -165,6 +165,35 @@ Json SummarizeBenchmark(const fs::path& path) {
     }
   }
   summary["models"] = models;
+  // Where every asset came from (benchmark.json "assets", written since issue 15): one row per
+  // asset, its files joined, so that a run on real meshes says which ones.
+  Json assets = Json::array();
+  if (info.extra.contains("assets") && info.extra["assets"].is_object()) {
+    for (const auto& item : info.extra["assets"].items()) {
+      const nlohmann::json& record = item.value();
+      Json row;
+      row["name"] = item.key();
+      row["source"] = record.value("source", "");
+      std::string files, hashes, units, up;
+      if (record.contains("parts") && record["parts"].is_array()) {
+        for (const nlohmann::json& part : record["parts"]) {
+          const auto add = [](std::string& list, const std::string& text) { list += (list.empty() ? "" : ", ") + text; };
+          add(files, part.value("file", ""));
+          add(hashes, part.value("fnv1a", ""));
+          add(units, part.value("units", ""));
+          add(up, part.value("up_axis", ""));
+        }
+      }
+      row["files"] = files;
+      row["fnv1a"] = hashes;
+      row["units"] = units;
+      row["up_axis"] = up;
+      row["yaw_deg"] = record.value("yaw_deg", 0.0);
+      row["origin"] = record.value("origin", "");
+      assets.push_back(row);
+    }
+  }
+  summary["assets"] = assets;
   summary["total"] = {{"objects", all_objects.size()}, {"videos", total_videos}, {"episodes", total_episodes},
                       {"events", total_events}, {"frames", total_frames}, {"event_kinds", total_kinds}};
   summary["motion_profile"] = BenchmarkMotionProfiles(path, info);
@@ -359,6 +388,15 @@ std::string SummaryToMarkdown(const nlohmann::ordered_json& summary) {
       for (const auto& model : summary["models"]) {
         text += "| " + Cell(model["obj_id"]) + " | " + Cell(model["name"]) + " | " + Cell(model["vertices"]) + " | " +
                 Cell(model["triangles"]) + " | " + Cell(model["diameter_mm"]) + " |\n";
+      }
+    }
+    if (summary.contains("assets") && !summary["assets"].empty()) {
+      text += "\n| asset | source | files | FNV-1a | units | up | yaw (deg) | origin |\n|---|---|---|---|---|---|---:|---|\n";
+      for (const auto& asset : summary["assets"]) {
+        const bool procedural = asset["source"] == "procedural";
+        text += "| " + Cell(asset["name"]) + " | " + Cell(asset["source"]) + " | " + Cell(asset["files"]) + " | " +
+                Cell(asset["fnv1a"]) + " | " + Cell(asset["units"]) + " | " + Cell(asset["up_axis"]) + " | " +
+                (procedural ? std::string() : Cell(asset["yaw_deg"])) + " | " + Cell(asset["origin"]) + " |\n";
       }
     }
     if (summary.contains("motion_profile")) {

@@ -24,19 +24,34 @@ std::string LowerCase(std::string text) {
   return text;
 }
 
-// obj_from_file: turns the file's up axis into +z with a proper rotation.
+// obj_from_file: turns the file's up axis into +z with a proper rotation ("x" is "+x", ...).
 Eigen::Matrix3d ObjFromFileRotation(const std::string& up_axis) {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  if (up_axis == "y") {
+  if (up_axis == "y" || up_axis == "+y") {
     // +90 degrees about x: (x, y, z) -> (x, -z, y).
     rotation << 1, 0, 0,
                 0, 0, -1,
                 0, 1, 0;
-  } else if (up_axis == "x") {
+  } else if (up_axis == "-y") {
+    // -90 degrees about x: (x, y, z) -> (x, z, -y).
+    rotation << 1, 0, 0,
+                0, 0, 1,
+                0, -1, 0;
+  } else if (up_axis == "x" || up_axis == "+x") {
     // -90 degrees about y: (x, y, z) -> (-z, y, x).
     rotation << 0, 0, -1,
                 0, 1, 0,
                 1, 0, 0;
+  } else if (up_axis == "-x") {
+    // +90 degrees about y: (x, y, z) -> (z, y, -x).
+    rotation << 0, 0, 1,
+                0, 1, 0,
+                -1, 0, 0;
+  } else if (up_axis == "-z") {
+    // 180 degrees about x: (x, y, z) -> (x, -y, -z).
+    rotation << 1, 0, 0,
+                0, -1, 0,
+                0, 0, -1;
   }
   return rotation;
 }
@@ -156,13 +171,22 @@ Mesh ReadWithAssimp(const std::filesystem::path& path) {
 
 }  // namespace
 
+bool IsUpAxisName(const std::string& up_axis) {
+  for (const char* name : {"x", "y", "z", "+x", "-x", "+y", "-y", "+z", "-z"}) {
+    if (up_axis == name) return true;
+  }
+  return false;
+}
+
+Eigen::Matrix3d MeshLoadOptions::ObjFromFile() const { return ObjFromFileRotation(up_axis); }
+
 void MeshLoadOptions::Check() const {
   if (!std::isfinite(scale_to_metres) || scale_to_metres <= 0.0) {
     throw InputError("", "scale_to_metres",
                      "expected a finite positive number, got " + std::to_string(scale_to_metres));
   }
-  if (up_axis != "x" && up_axis != "y" && up_axis != "z") {
-    throw InputError("", "up_axis", "expected \"x\", \"y\" or \"z\", got \"" + up_axis + "\"");
+  if (!IsUpAxisName(up_axis)) {
+    throw InputError("", "up_axis", "expected +x, -x, +y, -y, +z or -z, got \"" + up_axis + "\"");
   }
 }
 
@@ -182,7 +206,7 @@ Mesh LoadMesh(const std::filesystem::path& path, const MeshLoadOptions& options)
     throw InputError(file, "", std::string("expected a readable mesh file (") + exception.what() + ")");
   }
 
-  const Eigen::Matrix3d rotation = ObjFromFileRotation(options.up_axis);
+  const Eigen::Matrix3d rotation = options.ObjFromFile();
   for (Eigen::Vector3d& vertex : mesh.vertices) vertex = rotation * (options.scale_to_metres * vertex);
   for (Eigen::Vector3d& normal : mesh.normals) normal = rotation * normal;
   mesh.Check(file);

@@ -11,13 +11,20 @@ namespace rrbench {
 struct MeshLoadOptions {
   /// Metres per file unit: 1 for metres, 0.001 for millimetres (BOP models).
   double scale_to_metres = 1.0;
-  /// The file's up axis: "z" (kept), "y" (+y up, as glTF and many OBJ exports; rotated to +z up)
-  /// or "x".
+  /// The file's up axis: "+z" (kept), "+y" (as glTF and many OBJ exports; rotated to +z up),
+  /// "+x", "-x", "-y", "-z"; "x", "y", "z" mean the + axes.
   std::string up_axis = "z";
 
   /// Throws InputError unless scale_to_metres is finite and positive and up_axis is known.
   void Check() const;
+  /// obj_from_file, the proper rotation applied after scaling (x_in_obj = R * s * x_in_file): it
+  /// takes the up axis to +z; +y: +90 deg about x, -y: -90 deg about x, +x: -90 deg about y,
+  /// -x: +90 deg about y, -z: 180 deg about x.
+  Eigen::Matrix3d ObjFromFile() const;
 };
+
+/// True for the up-axis names MeshLoadOptions accepts.
+bool IsUpAxisName(const std::string& up_axis);
 
 /// Loads a mesh: PLY with rrbench's own reader (it keeps the vertex list exactly as in the file,
 /// which BOP's model points require; assimp's importer reorders and duplicates vertices), and

@@ -91,7 +91,7 @@ std::vector<PlannedVideo> PlanVideos(const Preset& preset, const fs::path& out, 
       ++scene_id;
     }
   }
-  assets.CheckAssetsDirUsed();
+  assets.CheckNothingIgnored();
   return videos;
 }
 
@@ -247,8 +247,8 @@ namespace {
 AssetLibrary PresetAssets(const Preset& preset, const GenerateOptions& options) {
   AssetLibrary assets(options.assets_dir);
   for (const PresetFamily& family : preset.families) {
-    for (const auto& [name, file] : family.script.asset_files) {
-      assets.AddFile(name, file.mesh, file.options, family.script.source.string());
+    for (const auto& [name, spec] : family.script.asset_files) {
+      assets.AddSpec(name, spec, family.script.source.string());
     }
   }
   return assets;
@@ -302,6 +302,7 @@ BenchmarkInfo GenerateBenchmark(const Preset& preset, const fs::path& out, const
   const nlohmann::ordered_json profiles = ComputeMotionProfiles(out, info);
   for (FamilyInfo& family : info.families) family.extra["motion_profile"] = profiles.at(family.name);
   WriteModels(tracked, assets, out);
+  info.extra["assets"] = assets.Records();  // where every asset came from: procedural, or files with hashes
   WriteBenchmarkInfo(info, out);
   return info;
 }

@@ -1,13 +1,17 @@
 #include "dataset/scenarios/scenario_assets.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
 #include <opencv2/imgproc.hpp>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 #include "dataset/scenarios/panda_kinematics.h"
 #include "dataset/core/primitive_meshes.h"
 #include "dataset/core/random.h"
@@ -681,6 +685,29 @@ Asset MakePandaFinger() {
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+
+constexpr const char* kMeshExtensions[] = {".ply", ".obj", ".glb", ".gltf", ".stl", ".dae"};
+constexpr const char* kSidecarSuffix = ".asset.json";
+
+// DIR/NAME.ext for the first extension that exists, or empty.
+std::filesystem::path MeshFileOf(const std::filesystem::path& folder, const std::string& name) {
+  std::error_code error;
+  for (const char* extension : kMeshExtensions) {
+    const std::filesystem::path path = folder / (name + extension);
+    if (std::filesystem::is_regular_file(path, error)) return path;
+  }
+  return {};
+}
+
+std::string FormatMetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, metres >= 1.0 ? "%.1f m" : "%.3f m", metres);
+  return text;
+}
+
+}  // namespace
+
 AssetLibrary::AssetLibrary(std::filesystem::path assets_dir, MeshLoadOptions file_options)
     : assets_dir_(std::move(assets_dir)), file_options_(std::move(file_options)) {
   file_options_.Check();
@@ -688,51 +715,130 @@ AssetLibrary::AssetLibrary(std::filesystem::path assets_dir, MeshLoadOptions fil
   if (!assets_dir_.empty() && !std::filesystem::is_directory(assets_dir_, error)) {
     throw InputError(assets_dir_.string(), "--assets", "expected an existing folder of mesh files");
   }
+  if (!assets_dir_.empty()) ReadAssetsDir();
 }
 
-void AssetLibrary::CheckAssetsDirUsed() const {
-  if (assets_dir_.empty() || asked_.empty() || loaded_from_dir_ > 0) return;
+void AssetLibrary::ReadAssetsDir() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path map_path = assets_dir_ / "assets.json";
+  const bool has_map = fs::is_regular_file(map_path, error);
+  if (has_map) {
+    const nlohmann::json document = ReadJsonFile(map_path);
+    const JsonReader root(document, map_path.string());
+    root.ExpectObject();
+    for (const auto& item : document.items()) {
+      dir_specs_[item.key()] = Binding{ParseAssetSpec(root[item.key()], assets_dir_), true};
+    }
+  }
+  // Sidecars in name order, so that errors do not depend on the directory's order.
+  std::vector<fs::path> sidecars;
+  for (const fs::directory_entry& entry : fs::directory_iterator(assets_dir_, error)) {
+    const std::string file = entry.path().filename().string();
+    const size_t suffix = std::string(kSidecarSuffix).size();
+    if (file.size() > suffix && file.compare(file.size() - suffix, suffix, kSidecarSuffix) == 0) {
+      sidecars.push_back(entry.path());
+    }
+  }
+  std::sort(sidecars.begin(), sidecars.end());
+  for (const fs::path& sidecar : sidecars) {
+    const std::string file = sidecar.filename().string();
+    const std::string name = file.substr(0, file.size() - std::string(kSidecarSuffix).size());
+    if (dir_specs_.count(name) != 0) {
+      throw InputError(sidecar.string(), "", "expected one spec per asset name (" + name + " is also in " +
+                                                 map_path.string() + ")");
+    }
+    const nlohmann::json document = ReadJsonFile(sidecar);
+    const fs::path mesh = MeshFileOf(assets_dir_, name);
+    if (mesh.empty() && document.is_object() && !document.contains("mesh") && !document.contains("parts") &&
+        !document.contains("bop_models")) {
+      throw InputError(sidecar.string(), "", "expected a mesh " + name + ".ply/.obj/.glb/.gltf/.stl/.dae beside it, "
+                                             "or one of mesh, parts or bop_models in it");
+    }
+    dir_specs_[name] = Binding{ParseAssetSpec(JsonReader(document, sidecar.string()), assets_dir_, mesh), true};
+  }
+  if (!has_map && (fs::is_regular_file(assets_dir_ / "models_info.json", error) ||
+                   fs::is_regular_file(assets_dir_ / "models" / "models_info.json", error))) {
+    throw InputError(assets_dir_.string(), "--assets",
+                     "an assets.json naming its models for a BOP models folder (e.g. {\"cracker_box\": "
+                     "{\"bop_models\": \".\", \"obj_id\": 2}}): its files obj_NNNNNN.ply are named after no asset");
+  }
+}
+
+void AssetLibrary::CheckNothingIgnored() const {
   std::string names;
   for (const std::string& name : asked_) names += (names.empty() ? "" : ", ") + name;
+  for (const auto& [name, binding] : specs_) {
+    if (asked_.count(name) != 0) continue;
+    std::string expected = "the name of an asset this benchmark uses (" + name + " is not used; the names used: " +
+                           names + ")";
+    if (name.rfind("panda_", 0) == 0) {
+      expected = "the name of an asset this benchmark uses (the Panda's links and fingers are built in code and "
+                 "cannot be replaced yet; the names used: " + names + ")";
+    }
+    throw InputError(binding.spec.source, "", expected);
+  }
+  if (assets_dir_.empty() || asked_.empty() || loaded_from_dir_ > 0) return;
   throw InputError(assets_dir_.string(), "--assets",
-                   "mesh files named after the assets the benchmark uses (NAME.ply/.obj/.glb/.gltf/.stl/.dae), "
-                   "but none of its files is; the names used: " + names);
+                   "mesh files named after the assets the benchmark uses (NAME.ply/.obj/.glb/.gltf/.stl/.dae, "
+                   "NAME.asset.json or an assets.json entry), but none of its files is; the names used: " + names);
 }
 
-void AssetLibrary::AddFile(const std::string& name, const std::filesystem::path& path, const MeshLoadOptions& options,
-                           const std::string& source) {
-  const auto bound = files_.find(name);
-  if (bound != files_.end() && bound->second.first != path) {
-    throw InputError(source, "assets." + name, "expected one mesh file per asset name (also " +
-                                                   bound->second.first.string() + ")");
+nlohmann::json AssetLibrary::Records() const {
+  nlohmann::json records = nlohmann::json::object();
+  for (const auto& [name, record] : records_) records[name] = record;
+  return records;
+}
+
+void AssetLibrary::AddSpec(const std::string& name, const AssetSpec& spec, const std::string& source) {
+  const auto bound = specs_.find(name);
+  if (bound != specs_.end() && bound->second.spec.source != spec.source) {
+    throw InputError(source, "assets." + name, "expected one spec per asset name (also " +
+                                                   bound->second.spec.source + ")");
   }
-  if (bound == files_.end() && cache_.count(name) != 0) {
-    throw InputError(source, "assets." + name, "expected the file before the asset is first used");
+  if (bound == specs_.end() && cache_.count(name) != 0) {
+    throw InputError(source, "assets." + name, "expected the entry before the asset is first used");
   }
-  files_[name] = {path, options};
+  specs_[name] = Binding{spec, false};
 }
 
 const Asset& AssetLibrary::Get(const std::string& name, const std::string& source) {
   asked_.insert(name);
   const auto cached = cache_.find(name);
   if (cached != cache_.end()) return cached->second;
-  const auto file = files_.find(name);
-  if (file != files_.end()) {
-    Asset asset{name, LoadMesh(file->second.first, file->second.second), Material()};
+  std::optional<Binding> binding;
+  if (const auto spec = specs_.find(name); spec != specs_.end()) {
+    binding = spec->second;
+  } else if (const auto dir_spec = dir_specs_.find(name); dir_spec != dir_specs_.end()) {
+    binding = dir_spec->second;
+  } else if (!assets_dir_.empty()) {
+    const std::filesystem::path path = MeshFileOf(assets_dir_, name);
+    if (!path.empty()) binding = Binding{PlainAssetSpec(path, file_options_), true};
+  }
+  if (binding) {
+    LoadedAssetMesh loaded = LoadAssetSpec(binding->spec);
+    for (const ProceduralEntry& entry : Registry()) {
+      if (name != entry.name) continue;
+      const double procedural = BoundingBox(entry.make().mesh.vertices).diagonal().norm();
+      const double file = BoundingBox(loaded.mesh.vertices).diagonal().norm();
+      if (!(file <= kSizeFactor * procedural && file >= procedural / kSizeFactor)) {
+        throw InputError(binding->spec.source, name,
+                         "a mesh about the size of the procedural " + name + " (" + FormatMetres(procedural) +
+                             " across its bounding box, within a factor of 5), not " + FormatMetres(file) +
+                             "; set its units (\"units\": \"mm\", \"cm\", \"in\" or metres per file unit) in its "
+                             "assets entry or " + name + ".asset.json");
+      }
+    }
+    if (binding->from_dir) ++loaded_from_dir_;
+    records_[name] = loaded.record;
+    Asset asset{name, std::move(loaded.mesh), Material()};
     return cache_.emplace(name, std::move(asset)).first->second;
   }
-  if (!assets_dir_.empty()) {
-    for (const char* extension : {".ply", ".obj", ".glb", ".gltf", ".stl", ".dae"}) {
-      const std::filesystem::path path = assets_dir_ / (name + extension);
-      if (!std::filesystem::is_regular_file(path)) continue;
-      Asset asset{name, LoadMesh(path, file_options_), Material()};
-      asset.mesh.Check(path.string());
-      ++loaded_from_dir_;
-      return cache_.emplace(name, std::move(asset)).first->second;
-    }
-  }
   for (const ProceduralEntry& entry : Registry()) {
-    if (name == entry.name) return cache_.emplace(name, entry.make()).first->second;
+    if (name == entry.name) {
+      records_[name] = {{"source", "procedural"}};
+      return cache_.emplace(name, entry.make()).first->second;
+    }
   }
   std::string expected = "unknown asset \"" + name + "\"; expected one of: " + KnownNames();
   if (!assets_dir_.empty()) {

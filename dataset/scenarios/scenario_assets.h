@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dataset/render/material.h"
+#include "dataset/scenarios/asset_spec.h"
 #include "dataset/core/mesh.h"
 #include "dataset/core/mesh_io.h"
 
@@ -30,39 +31,66 @@ struct Asset {
 ///   wheels on z = 0, front along +x;
 /// - ring_gate (a torus in the x-z plane, the opening facing +y, bottom of its post on z = 0);
 /// - table (top surface at z = 0, legs below), factory_floor, lab_floor (planes at z = 0).
-/// Asset names are resolved against `assets_dir` first: a file NAME.ply/.obj/.glb/.gltf/.stl/.dae
-/// there replaces the procedural asset (loaded with `file_options`; extensions tried in that
-/// order; the file's own colours or texture, else the default Material), so users with the real
-/// YCB models can use them. Names that are not procedural may also come from such a file.
+/// Asset names are resolved, in this order, against: a spec added by AddSpec (a scenario
+/// script's "assets" entry); the `assets_dir` folder's specs (an entry of DIR/assets.json, or a
+/// sidecar DIR/NAME.asset.json, both read by ParseAssetSpec); a file NAME.ply/.obj/.glb/.gltf/.stl/
+/// .dae in `assets_dir` (extensions tried in that order, loaded with `file_options`); the
+/// procedural asset. A file's own colours or texture are kept, with the default Material. Names
+/// that are not procedural may also come from files. docs/scenarios.md says exactly how.
 class AssetLibrary {
  public:
-  /// `assets_dir` (`rrbench generate --assets`), when given, must be an existing folder;
-  /// throws InputError naming it otherwise.
+  /// `assets_dir` (`rrbench generate --assets`), when given, must be an existing folder; its
+  /// assets.json and *.asset.json sidecars are read now. Throws InputError naming the folder or
+  /// the sidecar (file, key, expected) otherwise, and for a name given by both, a sidecar with no
+  /// mesh, or a BOP models folder given as the folder itself without an assets.json name map.
   explicit AssetLibrary(std::filesystem::path assets_dir = {}, MeshLoadOptions file_options = {});
 
   /// The asset called `name`, built (or loaded) once and cached. Throws InputError naming
-  /// `source` (a scenario file and key path) for an unknown name, listing the known ones.
+  /// `source` (a scenario file and key path) for an unknown name, listing the known ones; and,
+  /// for a file that replaces a procedural asset, naming the asset, both sizes and the units key
+  /// when its bounding-box diagonal is more than kSizeFactor times larger or smaller than the
+  /// procedural asset's (a model in millimetres read as metres is 1000 times too large).
   const Asset& Get(const std::string& name, const std::string& source = "");
 
-  /// Makes `name` load from `path` with `options` (a scenario script's "assets" entry); it takes
-  /// precedence over assets_dir and the procedural asset. Throws InputError naming `source` when
-  /// `name` is already bound to another file or was already built.
-  void AddFile(const std::string& name, const std::filesystem::path& path, const MeshLoadOptions& options,
-               const std::string& source = "");
+  /// How far (as a factor either way) a replacing mesh's bounding-box diagonal may be from the
+  /// procedural asset's.
+  static constexpr double kSizeFactor = 5.0;
+
+  /// Makes `name` load from `spec` (a scenario script's "assets" entry); it takes precedence
+  /// over assets_dir and the procedural asset. Throws InputError naming `source` when `name` is
+  /// already bound to another entry or was already built.
+  void AddSpec(const std::string& name, const AssetSpec& spec, const std::string& source = "");
 
   /// Every procedural asset name.
   static std::vector<std::string> ProceduralNames();
 
-  /// Throws InputError naming assets_dir when one is given, assets were asked for and none was
-  /// loaded from it (its files are named after none of them), listing the names asked for: a
-  /// folder of meshes that replaces nothing is a mistake, not a choice.
-  void CheckAssetsDirUsed() const;
+  /// Call once every video is planned. Throws InputError when something given was ignored:
+  /// - assets_dir is given, assets were asked for and none came from it (its files and sidecars
+  ///   are named after none of them), listing the names asked for: a folder of meshes that
+  ///   replaces nothing is a mistake, not a choice (unused files beside used ones are allowed:
+  ///   one folder may serve several presets);
+  /// - a spec added by AddSpec (a script entry) names an asset the benchmark never uses,
+  ///   saying which names it uses (the Panda's links and fingers are built in code and cannot
+  ///   be replaced yet).
+  void CheckNothingIgnored() const;
+
+  /// What every asset used so far came from, by name: {"source": "procedural"} or the
+  /// LoadedAssetMesh record of its files (file, FNV-1a hash, units, up axis, yaw, origin).
+  nlohmann::json Records() const;
 
  private:
+  struct Binding {
+    AssetSpec spec;
+    bool from_dir = false;  ///< found in assets_dir (counts as the folder used)
+  };
+  void ReadAssetsDir();
+
   std::filesystem::path assets_dir_;
   MeshLoadOptions file_options_;
-  std::map<std::string, std::pair<std::filesystem::path, MeshLoadOptions>> files_;
+  std::map<std::string, Binding> specs_;      ///< script entries
+  std::map<std::string, Binding> dir_specs_;  ///< the folder's sidecars and assets.json
   std::map<std::string, Asset> cache_;
+  std::map<std::string, nlohmann::json> records_;
   std::set<std::string> asked_;  ///< every name Get was called with
   int loaded_from_dir_ = 0;      ///< assets loaded from assets_dir
 };

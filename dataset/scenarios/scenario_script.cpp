@@ -169,20 +169,7 @@ ScenarioScript ParseScript(const nlohmann::json& document, const std::filesystem
     assets.ExpectObject();
     for (const auto& item : document["assets"].items()) {
       const JsonReader entry = assets[item.key()];
-      entry.RejectUnknownKeys({"mesh", "scale_to_metres", "up_axis"});
-      AssetFile asset;
-      asset.mesh = path.parent_path() / entry["mesh"].String();
-      std::error_code error;
-      if (!std::filesystem::is_regular_file(asset.mesh, error)) {
-        entry["mesh"].Fail("expected a mesh file (" + asset.mesh.string() + " is missing)");
-      }
-      if (entry.Has("scale_to_metres")) asset.options.scale_to_metres = entry["scale_to_metres"].Number();
-      if (!(asset.options.scale_to_metres > 0.0)) entry["scale_to_metres"].Fail("expected a positive scale");
-      if (entry.Has("up_axis")) asset.options.up_axis = entry["up_axis"].String();
-      if (asset.options.up_axis != "x" && asset.options.up_axis != "y" && asset.options.up_axis != "z") {
-        entry["up_axis"].Fail("expected x, y or z");
-      }
-      script.asset_files[item.key()] = asset;
+      script.asset_files[item.key()] = ParseAssetSpec(entry, path.parent_path());
     }
   }
   if (root.Has("franka")) ReadFranka(root["franka"], script.franka);

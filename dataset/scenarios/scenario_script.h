@@ -9,6 +9,7 @@
 
 #include "dataset/core/intrinsics.h"
 #include "dataset/core/mesh_io.h"
+#include "dataset/scenarios/asset_spec.h"
 #include "dataset/render/sensor_model.h"
 #include "dataset/scenarios/timed_path.h"
 #include "dataset/annotation/visibility_events.h"
@@ -74,11 +75,6 @@ struct DingoScript {
   Range camera_orbit_deg = {0.0, 60.0};    ///< the mast's platform moves through this arc
 };
 
-/// A mesh file that replaces a procedural asset of the same name.
-struct AssetFile {
-  std::filesystem::path mesh;  ///< resolved against the script's folder
-  MeshLoadOptions options;     ///< units and up axis of the file
-};
 
 /// A scenario script: one family's generator settings (scenes/<family>/*.json).
 struct ScenarioScript {
@@ -90,7 +86,8 @@ struct ScenarioScript {
   FrankaScript franka;
   DroneScript drone;
   DingoScript dingo;
-  std::map<std::string, AssetFile> asset_files;  ///< "assets": {"NAME": {"mesh": ..., ...}}
+  /// "assets": {"NAME": spec} (ParseAssetSpec, paths relative to the script's folder)
+  std::map<std::string, AssetSpec> asset_files;
   std::filesystem::path source;  ///< the file it was read from
 };
 

@@ -4,15 +4,21 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 
+#include "dataset/bop/bop_models.h"
+#include "dataset/core/content_hash.h"
 #include "dataset/core/input_error.h"
+#include "dataset/core/mesh_io.h"
+#include "dataset/core/model_info.h"
 #include "dataset/scenarios/panda_kinematics.h"
 #include "dataset/core/random.h"
 #include "dataset/render/renderer.h"
 #include "dataset/core/surface_sampling.h"
 #include "support/temporary_directory.h"
+#include "dataset/test_meshes.h"
 
 namespace rrbench {
 namespace {
@@ -286,13 +292,13 @@ TEST_CASE("An assets folder that is missing or replaces nothing is an error nami
     CHECK(std::string(error.what()).find("existing folder") != std::string::npos);
   }
   // Files named after no asset used: the check after planning names the folder and the names.
-  { std::ofstream(folder.path() / "Cracker Box.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; }
+  { std::ofstream(folder.path() / "Cracker Box.obj") << "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n"; }
   AssetLibrary unused(folder.path());
-  CHECK_NOTHROW(unused.CheckAssetsDirUsed());  // nothing asked for yet
+  CHECK_NOTHROW(unused.CheckNothingIgnored());  // nothing asked for yet
   unused.Get("sugar_box");
   unused.Get("dingo_teal");
   try {
-    unused.CheckAssetsDirUsed();
+    unused.CheckNothingIgnored();
     FAIL("expected an InputError");
   } catch (const InputError& error) {
     const std::string message = error.what();
@@ -305,10 +311,10 @@ TEST_CASE("An assets folder that is missing or replaces nothing is an error nami
   AssetLibrary used(folder.path());
   used.Get("sugar_box");
   used.Get("dingo_teal");
-  CHECK_NOTHROW(used.CheckAssetsDirUsed());
+  CHECK_NOTHROW(used.CheckNothingIgnored());
   AssetLibrary none;
   none.Get("sugar_box");
-  CHECK_NOTHROW(none.CheckAssetsDirUsed());
+  CHECK_NOTHROW(none.CheckNothingIgnored());
 }
 
 TEST_CASE("The library caches assets and builds procedural ones without an assets folder", "[assets]") {
@@ -343,7 +349,7 @@ TEST_CASE("A mesh file in the assets folder replaces the procedural asset", "[as
   MeshLoadOptions millimetres;
   millimetres.scale_to_metres = 0.001;
   AssetLibrary scaled(folder.path(), millimetres);
-  CHECK(Bounds(scaled.Get("cracker_box")).sizes().z() == Approx(0.0003));
+  CHECK(Bounds(scaled.Get("crate")).sizes().z() == Approx(0.0003));
   // An unreadable file is an error naming the file, not a silent fallback.
   testing::TemporaryDirectory broken;
   { std::ofstream(broken.path() / "sugar_box.stl") << "not a mesh"; }
@@ -356,6 +362,127 @@ TEST_CASE("A mesh file in the assets folder replaces the procedural asset", "[as
   }
   // Names without a file still resolve to the procedural asset.
   CHECK(library.Get("sugar_box").mesh.triangles.size() == MakeProceduralAsset("sugar_box").mesh.triangles.size());
+}
+
+// An OBJ of the box [0, x] x [0, y] x [0, z] (file units), centred in x and y.
+void WriteCentredBoxObj(const std::filesystem::path& path, const Eigen::Vector3d& size) {
+  const Mesh box = testing::BoxMesh(size, Eigen::Vector3d(-0.5 * size.x(), -0.5 * size.y(), 0.0));
+  std::ofstream obj(path);
+  obj.precision(17);
+  for (const Eigen::Vector3d& v : box.vertices) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const Eigen::Vector3i& t : box.triangles) obj << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+}
+
+std::string ErrorOf(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST_CASE("A mesh of implausible size for its asset is an error naming it, its size and the units key", "[assets]") {
+  testing::TemporaryDirectory folder;
+  // A 400 x 400 x 100 mm drone read as metres: 574 m across instead of quad2's 0.84 m.
+  WriteCentredBoxObj(folder / "quad2.obj", {400, 400, 100});
+  AssetLibrary library(folder.path());
+  const std::string message = ErrorOf([&] { library.Get("quad2"); });
+  CHECK_THAT(message, Catch::Contains("quad2.obj") && Catch::Contains("quad2") && Catch::Contains("574") &&
+                          Catch::Contains("0.836 m") && Catch::Contains("units"));
+  CHECK(message.find('\n') == std::string::npos);
+  // Its sidecar gives the units: now 0.57 m, within a factor of 5.
+  std::ofstream(folder / "quad2.asset.json") << R"({"units": "mm", "yaw_deg": 45})";
+  AssetLibrary with_units(folder.path());
+  const Eigen::AlignedBox3d box = Bounds(with_units.Get("quad2"));
+  CHECK(box.sizes().z() == Approx(0.1));
+  CHECK(box.sizes().x() == Approx(0.4 * std::sqrt(2.0)));
+  // Too small is caught as well (a metre model read as millimetres); names not procedural are free.
+  std::ofstream(folder / "quad2.asset.json", std::ios::trunc) << R"({"units": 1e-6})";
+  CHECK_THAT(ErrorOf([&] { AssetLibrary(folder.path()).Get("quad2"); }), Catch::Contains("quad2.asset.json"));
+  std::filesystem::copy_file(folder / "quad2.obj", folder / "hangar.obj");
+  CHECK_NOTHROW(AssetLibrary(folder.path()).Get("hangar"));
+}
+
+TEST_CASE("An assets folder's sidecars and assets.json are read by the same rules and fail loudly", "[assets]") {
+  testing::TemporaryDirectory folder;
+  WriteCentredBoxObj(folder / "body.obj", {0.3, 0.2, 0.05});
+  // A sidecar without a mesh beside it or in it.
+  std::ofstream(folder / "quad1.asset.json") << R"({"units": "mm"})";
+  CHECK_THAT(ErrorOf([&] { AssetLibrary library(folder.path()); }),
+             Catch::Contains("quad1.asset.json") && Catch::Contains("mesh"));
+  // A sidecar with an unknown key fails when the library is made, used or not.
+  std::ofstream(folder / "quad1.asset.json", std::ios::trunc) << R"({"mesh": "body.obj", "unit": "mm"})";
+  CHECK_THAT(ErrorOf([&] { AssetLibrary library(folder.path()); }),
+             Catch::Contains("quad1.asset.json") && Catch::Contains("unit"));
+  // A name given twice.
+  std::ofstream(folder / "quad1.asset.json", std::ios::trunc) << R"({"mesh": "body.obj"})";
+  std::ofstream(folder / "assets.json") << R"({"quad1": {"mesh": "body.obj"}})";
+  CHECK_THAT(ErrorOf([&] { AssetLibrary library(folder.path()); }),
+             Catch::Contains("quad1.asset.json") && Catch::Contains("assets.json"));
+  std::filesystem::remove(folder / "quad1.asset.json");
+  // assets.json alone: parts with colours, recorded with their hashes.
+  WriteCentredBoxObj(folder / "prop.obj", {0.1, 0.1, 0.005});
+  std::ofstream(folder / "assets.json", std::ios::trunc)
+      << R"({"quad1": {"parts": [{"mesh": "body.obj", "colour": "black"},
+                                 {"mesh": "prop.obj", "colour": "orange", "translation": [0.1, 0.1, 0.05]}]},
+            "dingo_teal": {"mesh": "body.obj", "units": "m", "up_axis": "-z", "origin": "bbox_bottom"}})";
+  AssetLibrary library(folder.path());
+  const Asset& quad = library.Get("quad1");
+  CHECK(quad.mesh.vertices.size() == 16);
+  CHECK(quad.mesh.colors.size() == 16);
+  CHECK(Bounds(library.Get("dingo_teal")).min().z() == Approx(0.0).margin(1e-12));
+  library.Get("table");
+  library.CheckNothingIgnored();
+  const nlohmann::json records = library.Records();
+  CHECK(records.at("table") == nlohmann::json{{"source", "procedural"}});
+  CHECK(records.at("quad1").at("parts").size() == 2);
+  CHECK(records.at("quad1").at("parts")[1].at("fnv1a") == FileContentHash(folder / "prop.obj"));
+  CHECK(records.at("quad1").at("spec") == (folder / "assets.json").string() + ": quad1");
+  CHECK(records.at("dingo_teal").at("origin") == "bbox_bottom");
+  CHECK(records.at("dingo_teal").at("parts")[0].at("up_axis") == "-z");
+  CHECK(records.at("dingo_teal").at("origin_shift_m")[2].get<double>() == Approx(0.05));
+}
+
+TEST_CASE("A BOP models folder is used through an assets.json name map, not silently", "[assets]") {
+  testing::TemporaryDirectory folder;
+  const std::filesystem::path models = folder / "ycbv" / "models";
+  std::filesystem::create_directories(models);
+  const Mesh can = testing::PrismMesh(24, 0.033, 0.101);
+  WritePly(can, ModelPath(models, 4));
+  WriteModelsInfo({{4, ComputeModelInfo(can)}}, models);
+  // The dataset folder itself as --assets: its obj_NNNNNN.ply name no asset.
+  CHECK_THAT(ErrorOf([&] { AssetLibrary library(folder / "ycbv"); }),
+             Catch::Contains("assets.json") && Catch::Contains("obj_id"));
+  CHECK_THAT(ErrorOf([&] { AssetLibrary library(models); }), Catch::Contains("assets.json"));
+  // With the name map beside the models, in millimetres by default.
+  std::ofstream(folder / "ycbv" / "assets.json") << R"({"tomato_soup_can": {"bop_models": "models", "obj_id": 4}})";
+  AssetLibrary library(folder / "ycbv");
+  const Eigen::AlignedBox3d box = Bounds(library.Get("tomato_soup_can"));
+  CHECK(box.sizes().z() == Approx(0.101).epsilon(1e-6));
+  CHECK(library.Records().at("tomato_soup_can").at("obj_id") == 4);
+  CHECK_NOTHROW(library.CheckNothingIgnored());
+}
+
+TEST_CASE("A script entry for an asset the benchmark does not use is an error", "[assets]") {
+  testing::TemporaryDirectory folder;
+  WriteCentredBoxObj(folder / "link.obj", {0.1, 0.1, 0.2});
+  AssetSpec spec = PlainAssetSpec(folder / "link.obj", MeshLoadOptions());
+  spec.source = "scenes/mine.json: assets.panda_link3";
+  AssetLibrary library;
+  library.AddSpec("panda_link3", spec, "scenes/mine.json");
+  spec.source = "scenes/mine.json: assets.sugar_box";
+  library.AddSpec("sugar_box", spec, "scenes/mine.json");
+  library.Get("sugar_box");
+  library.Get("table");
+  const std::string message = ErrorOf([&] { library.CheckNothingIgnored(); });
+  CHECK_THAT(message, Catch::Contains("scenes/mine.json: assets.panda_link3") && Catch::Contains("Panda") &&
+                          Catch::Contains("sugar_box, table"));
+  AssetLibrary used;
+  used.AddSpec("sugar_box", spec, "scenes/mine.json");
+  used.Get("sugar_box");
+  CHECK_NOTHROW(used.CheckNothingIgnored());
+  CHECK(used.Records().at("sugar_box").at("source") == "files");
 }
 
 TEST_CASE("Obstacle boxes stand on z = 0 with their size and a seeded industrial colour", "[assets]") {
