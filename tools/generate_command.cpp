@@ -69,7 +69,7 @@ void AddGenerateCommand(CLI::App& app, Action& run) {
   command->add_option("--jobs", options->jobs, "videos generated at once (each uses cores / jobs render threads)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  command->add_option("--assets", options->assets, "folder of real meshes (NAME.ply/.obj/...) that replace procedural assets; it must exist and replace at least one");
+  command->add_option("--assets", options->assets, "folder of real meshes (NAME.ply/.obj/..., with NAME.asset.json sidecars or an assets.json for units, up axis, yaw, origin, parts, BOP models) that replace procedural assets; it must exist and replace at least one");
   command->add_flag("--no-contact-sheets", options->no_contact_sheets, "skip contact_sheet.png in each scene folder");
   command->add_option("--shard", options->shard,
                       "K/N: render only shard K (0-based) of N, a partition of the videos by render cost; "

@@ -760,7 +760,7 @@ void AssetLibrary::ReadAssetsDir() {
   if (!has_map && (fs::is_regular_file(assets_dir_ / "models_info.json", error) ||
                    fs::is_regular_file(assets_dir_ / "models" / "models_info.json", error))) {
     throw InputError(assets_dir_.string(), "--assets",
-                     "an assets.json naming its models for a BOP models folder (e.g. {\"cracker_box\": "
+                     "expected an assets.json naming its models for a BOP models folder (e.g. {\"cracker_box\": "
                      "{\"bop_models\": \".\", \"obj_id\": 2}}): its files obj_NNNNNN.ply are named after no asset");
   }
 }
@@ -770,17 +770,17 @@ void AssetLibrary::CheckNothingIgnored() const {
   for (const std::string& name : asked_) names += (names.empty() ? "" : ", ") + name;
   for (const auto& [name, binding] : specs_) {
     if (asked_.count(name) != 0) continue;
-    std::string expected = "the name of an asset this benchmark uses (" + name + " is not used; the names used: " +
+    std::string expected = "expected the name of an asset this benchmark uses (" + name + " is not used; the names used: " +
                            names + ")";
     if (name.rfind("panda_", 0) == 0) {
-      expected = "the name of an asset this benchmark uses (the Panda's links and fingers are built in code and "
+      expected = "expected the name of an asset this benchmark uses (the Panda's links and fingers are built in code and "
                  "cannot be replaced yet; the names used: " + names + ")";
     }
     throw InputError(binding.spec.source, "", expected);
   }
   if (assets_dir_.empty() || asked_.empty() || loaded_from_dir_ > 0) return;
   throw InputError(assets_dir_.string(), "--assets",
-                   "mesh files named after the assets the benchmark uses (NAME.ply/.obj/.glb/.gltf/.stl/.dae, "
+                   "expected mesh files named after the assets the benchmark uses (NAME.ply/.obj/.glb/.gltf/.stl/.dae, "
                    "NAME.asset.json or an assets.json entry), but none of its files is; the names used: " + names);
 }
 
@@ -823,7 +823,7 @@ const Asset& AssetLibrary::Get(const std::string& name, const std::string& sourc
       const double file = BoundingBox(loaded.mesh.vertices).diagonal().norm();
       if (!(file <= kSizeFactor * procedural && file >= procedural / kSizeFactor)) {
         throw InputError(binding->spec.source, name,
-                         "a mesh about the size of the procedural " + name + " (" + FormatMetres(procedural) +
+                         "expected a mesh about the size of the procedural " + name + " (" + FormatMetres(procedural) +
                              " across its bounding box, within a factor of 5), not " + FormatMetres(file) +
                              "; set its units (\"units\": \"mm\", \"cm\", \"in\" or metres per file unit) in its "
                              "assets entry or " + name + ".asset.json");

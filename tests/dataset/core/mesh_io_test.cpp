@@ -787,8 +787,19 @@ TEST_CASE("MeshLoadOptions::Check rejects bad scales and unknown up axes", "[mes
                        std::numeric_limits<double>::infinity()}) {
     CHECK_THROWS_AS((MeshLoadOptions{scale, "z"}.Check()), InputError);
   }
-  for (const char* axis : {"", "Y", "w", "-z"}) {
+  for (const char* axis : {"", "Y", "w", "+w", "--z", "z+"}) {
     CHECK_THROWS_AS((MeshLoadOptions{1.0, axis}.Check()), InputError);
+  }
+  // Signed axes (issue 15): every one is a proper rotation taking its axis to +z.
+  for (const char* axis : {"+x", "-x", "+y", "-y", "+z", "-z"}) {
+    const MeshLoadOptions options{1.0, axis};
+    CHECK_NOTHROW(options.Check());
+    const Eigen::Matrix3d rotation = options.ObjFromFile();
+    CHECK((rotation * rotation.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-12);
+    CHECK(rotation.determinant() == Approx(1.0));
+    Eigen::Vector3d up = Eigen::Vector3d::Zero();
+    up[axis[1] - 'x'] = axis[0] == '+' ? 1.0 : -1.0;
+    CHECK((rotation * up - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
   }
   TemporaryDirectory dir;
   WriteText(dir / "model.ply", AsciiPly(PlyFixture()));
