@@ -452,10 +452,8 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
   }
   result.region_scale_factor = footprint_factor;
   std::vector<int> scales(levels);
-  std::vector<double> sigmas(levels);
   for (int l = 0; l < levels; ++l) {
     scales[l] = std::max(1, static_cast<int>(std::lround(options_.region_scales[l] * footprint_factor)));
-    sigmas[l] = options_.region_sigmas[l];
   }
 
   Rigid3d pose = initial_cam_from_obj;
@@ -477,7 +475,7 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     lines.clear();
     double offset_sum = 0.0;
     if (use_region) {
-      offset_sum = FindRegionCorrespondences(frame, pose, view, scales[level], sigmas[level], step_foreground, options_,
+      offset_sum = FindRegionCorrespondences(frame, pose, view, scales[level], options_.region_sigmas[level], step_foreground, options_,
                                              histograms_, &lines);
     }
     result.stage_ms["correspondence_region"] += MillisecondsSince(start);
