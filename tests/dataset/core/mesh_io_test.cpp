@@ -663,6 +663,12 @@ TEST_CASE("LoadMesh turns bad files into one-line InputErrors naming the file", 
     RequireInputErrorNaming(dir / "text.ply", dir / "text.ply");
     RequireInputErrorNaming(dir / "text.xyz123", dir / "text.xyz123");
   }
+  SECTION("an OBJ group whose face names a vertex that does not exist") {
+    // corpus/mesh/leak_face_index_out_of_range.obj: assimp leaks the group's mesh when it throws
+    // here (tests/sanitizer/lsan.supp); rrbench must still answer with an InputError.
+    WriteText(dir / "index.obj", "o tri\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\ng part2\nf 2 3 4\n");
+    RequireInputErrorNaming(dir / "index.obj", dir / "index.obj");
+  }
   SECTION("truncated binary PLY") {
     const std::string bytes = BinaryPly(fixture, false);
     for (size_t cut : {size_t(1), size_t(5), size_t(60), bytes.size() - 250}) {
