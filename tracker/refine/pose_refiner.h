@@ -47,8 +47,9 @@ struct PoseRefinerOptions {
   /// The sensor's depth noise at range: a standard deviation of this * z^2 (metres, z in
   /// metres; stereo: disparity sigma / (fx * baseline)). Each depth residual's sigma is
   /// hypot(the level's, this * z^2), and the occlusion margin and the closest-point window are
-  /// at least 3 and 2 of them. 0: the fixed per-level values only.
-  double depth_noise_quadratic = 0.0;
+  /// at least 3 and 2 of them. 0: the fixed per-level values only. Chosen on the dev preset
+  /// among 0, 0.002 and 0.004 (docs/tracker.md, "Depth noise at range").
+  double depth_noise_quadratic = 0.002;
 
   // Optimiser.
   int update_iterations = 2;  ///< Newton steps per correspondence iteration

@@ -66,7 +66,7 @@ struct RRTrackOptions {
   /// A tracking frame whose pose the ranker scores below this is lost too (its score estimates
   /// the probability that the pose is within 0.1 d; not in the paper). 0: no bound. Chosen on
   /// the dev preset (docs/tracker.md, step 5 of local tracking).
-  double lost_below_score = 0.05;
+  double lost_below_score = 0.1;
   int stagnation_window = 5;        ///< W_stag, frames
   double stagnation_rotation_deg = 2.0;        ///< theta_th
   double stagnation_translation_diameters = 0.03;  ///< d_th, in object diameters

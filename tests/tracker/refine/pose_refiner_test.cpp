@@ -173,6 +173,27 @@ TEST_CASE("PoseRefiner scales its lines to the object's image size below the ref
   }
 }
 
+// Depth noise at range (depth_noise_quadratic): far stereo depth is noisy (sigma growing as z^2,
+// about 3-4 cm at 3 m here), and with the fixed millimetre sigmas the Tukey weights drop nearly
+// every far depth residual. With the default k the refiner keeps them in the fit and lands
+// within 3 cm and 10 degrees about twice as often from 10-degree, 12 cm starts at 2.4-3.3 m.
+TEST_CASE("PoseRefiner weighs far stereo depth by the sensor's noise at range", "[pose_refiner]") {
+  PoseRefinerOptions noise_model;  // the default k
+  REQUIRE(noise_model.depth_noise_quadratic > 0.0);
+  PoseRefinerOptions fixed_sigmas;
+  fixed_sigmas.depth_noise_quadratic = 0.0;
+  SensorModel stereo;
+  stereo.kind = SensorModel::Kind::kStereo;
+  const std::vector<TestAsset> assets = testing::ProceduralAssets();
+  for (const TestAsset& a : {assets[0], assets[3]}) {  // the box and the textured box
+    const TrialStats fixed_stats = RunTrials(a, stereo, 0.03, 10.0 * M_PI / 180.0, 14, fixed_sigmas, 6.0);
+    const TrialStats model_stats = RunTrials(a, stereo, 0.03, 10.0 * M_PI / 180.0, 14, noise_model, 6.0);
+    INFO(a.name << ": within 3 cm and 10 deg at 6x the distance, fixed sigmas " << fixed_stats.successes
+                << ", noise model " << model_stats.successes << " of " << model_stats.trials);
+    CHECK(model_stats.successes >= 1.5 * fixed_stats.successes);  // measured: 30 -> 58, 37 -> 75
+  }
+}
+
 TEST_CASE("PoseRefiner without colour model or depth returns the initial pose flagged", "[pose_refiner]") {
   const TestAsset asset = testing::ProceduralAssets()[0];
   const std::shared_ptr<const ViewpointModel> model = CoarseModel(asset);
