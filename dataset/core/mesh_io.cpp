@@ -82,6 +82,9 @@ Mesh ReadWithAssimp(const std::filesystem::path& path) {
   const std::string file = path.string();
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // A Collada file is read in its own coordinates, like every other format (assimp would turn a
+  // Z_UP file y-up); its <unit> is still applied, so a Collada file comes in metres.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
       file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                 aiProcess_PreTransformVertices | aiProcess_SortByPType);
@@ -108,16 +111,38 @@ Mesh ReadWithAssimp(const std::filesystem::path& path) {
     return mesh->HasTextureCoords(0);
   });
 
+  // Each part's material: its diffuse colour and whether it names a texture.
+  std::vector<aiColor4D> diffuse_of(meshes.size(), aiColor4D(1.0f, 1.0f, 1.0f, 1.0f));
+  bool any_texture = false;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    const aiMaterial* material = meshes[i]->mMaterialIndex < scene->mNumMaterials
+                                     ? scene->mMaterials[meshes[i]->mMaterialIndex]
+                                     : nullptr;
+    if (material == nullptr) continue;
+    material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse_of[i]);
+    aiString texture;
+    any_texture = any_texture || (material->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS &&
+                                  texture.length > 0);
+  }
+  // Parts painted by materials of different colours (a robot's white shells and black joints)
+  // keep them as vertex colours when nothing else colours the file.
+  bool materials_differ = false;
+  for (const aiColor4D& diffuse : diffuse_of) {
+    materials_differ = materials_differ || diffuse.r != diffuse_of.front().r ||
+                       diffuse.g != diffuse_of.front().g || diffuse.b != diffuse_of.front().b;
+  }
+  const bool colour_vertices = any_has_colors || (materials_differ && !any_texture);
+
   Mesh result;
   std::string texture_name;
-  for (const aiMesh* mesh : meshes) {
+  for (size_t part = 0; part < meshes.size(); ++part) {
+    const aiMesh* mesh = meshes[part];
     const int offset = static_cast<int>(result.vertices.size());
     const aiMaterial* material =
         mesh->mMaterialIndex < scene->mNumMaterials ? scene->mMaterials[mesh->mMaterialIndex]
                                                     : nullptr;
-    aiColor4D diffuse(1.0f, 1.0f, 1.0f, 1.0f);
+    const aiColor4D diffuse = diffuse_of[part];
     if (material != nullptr) {
-      material->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
       aiString texture;
       if (material->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS &&
           texture.length > 0) {
@@ -137,7 +162,7 @@ Mesh ReadWithAssimp(const std::filesystem::path& path) {
         const aiVector3D& normal = mesh->mNormals[v];
         result.normals.emplace_back(normal.x, normal.y, normal.z);
       }
-      if (any_has_colors) {
+      if (colour_vertices) {
         // A part without vertex colours takes its material's diffuse colour.
         const aiColor4D color = mesh->HasVertexColors(0) ? mesh->mColors[0][v] : diffuse;
         result.colors.emplace_back(color.r, color.g, color.b);

@@ -241,7 +241,10 @@ void AddFrankaScene(const std::vector<TableObject>& objects, const ArmMotion& mo
   const std::vector<double>& opening = motion.opening;
   AddSceneObject(description, assets.Get("lab_floor", file), 0, {Rigid3d()});
   AddSceneObject(description, assets.Get("table", file), 0, {Rigid3d(Eigen::Matrix3d::Identity(), table_centre)});
-  const std::vector<Asset> links = MakePandaLinks();
+  // The arm's parts in MakePandaLinks' order (links 1-7 and the hand in LinkFrames order, the base
+  // last): procedural, or the meshes a script entry or --assets gives for them.
+  std::vector<const Asset*> links;
+  for (const Asset& link : MakePandaLinks()) links.push_back(&assets.Get(link.name, file));
   std::vector<std::vector<Rigid3d>> link_poses(links.size(), std::vector<Rigid3d>(frames));
   std::vector<Rigid3d> left_finger(frames), right_finger(frames);
   for (int f = 0; f < frames; ++f) {
@@ -253,9 +256,9 @@ void AddFrankaScene(const std::vector<TableObject>& objects, const ArmMotion& mo
     right_finger[f] = world_from_tcp * Rigid3d(AxisAngleRotation(Eigen::Vector3d::UnitZ(), M_PI),
                                                Eigen::Vector3d(0, -opening[f], 0));
   }
-  for (size_t i = 0; i < links.size(); ++i) AddSceneObject(description, links[i], 0, link_poses[i]);
+  for (size_t i = 0; i < links.size(); ++i) AddSceneObject(description, *links[i], 0, link_poses[i]);
   build.arm_joints = joints;
-  const Asset finger = MakePandaFinger();
+  const Asset& finger = assets.Get("panda_finger", file);
   AddSceneObject(description, finger, 0, left_finger);
   AddSceneObject(description, finger, 0, right_finger);
   for (size_t i = 0; i < objects.size(); ++i) {

@@ -683,11 +683,57 @@ Asset MakePandaFinger() {
   return {"panda_finger", finger, Matte(Rgb(55, 55, 60), 0.2)};
 }
 
+const std::vector<std::string>& PandaPartNames() {
+  static const std::vector<std::string> names = {"panda_link0", "panda_link1", "panda_link2", "panda_link3",
+                                                 "panda_link4", "panda_link5", "panda_link6", "panda_link7",
+                                                 "panda_hand",  "panda_finger"};
+  return names;
+}
+
+bool PandaAssetFromDescription(const std::string& name, Rigid3d& asset_from_description) {
+  const std::vector<std::string>& names = PandaPartNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) return false;
+  asset_from_description = Rigid3d();
+  if (name == "panda_hand") {
+    // franka_robot.xacro: panda_hand is panda_link8 (the flange) turned by rpy (0, 0, -pi/4).
+    asset_from_description = Rigid3d(RotationZ(-M_PI / 4), Vector3d::Zero());
+  } else if (name == "panda_finger") {
+    // franka_hand.xacro: the finger frame lies 0.0584 m along the hand's z, the tool centre point
+    // 0.1034 m: the finger frame is 0.045 m behind the TCP frame MakePandaFinger uses.
+    asset_from_description = Rigid3d(Matrix3d::Identity(), Vector3d(0, 0, -0.045));
+  }
+  return true;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 namespace {
 
 constexpr const char* kMeshExtensions[] = {".ply", ".obj", ".glb", ".gltf", ".stl", ".dae"};
+
+// A replacing mesh of a Panda part must come within this distance of its link frame's origin (the
+// joint the link turns about; the hand's flange; the finger's base), as every link mesh of a robot
+// description does (franka_description's link7.dae starts 0.052 m above its frame): a mesh
+// exported in the robot's base frame, or about another origin, does not.
+constexpr double kPandaFrameTolerance = 0.1;
+
+// The procedural asset called `name`: a registry entry or a Panda part; nothing for other names.
+std::optional<Asset> ProceduralOrPandaPart(const std::string& name) {
+  for (const ProceduralEntry& entry : Registry()) {
+    if (name == entry.name) return entry.make();
+  }
+  if (name == "panda_finger") return MakePandaFinger();
+  for (Asset& link : MakePandaLinks()) {
+    if (link.name == name) return std::move(link);
+  }
+  return std::nullopt;
+}
+
+std::string PandaPartList() {
+  std::string list;
+  for (const std::string& name : PandaPartNames()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
 constexpr const char* kSidecarSuffix = ".asset.json";
 
 // DIR/NAME.ext for the first extension that exists, or empty.
@@ -772,9 +818,9 @@ void AssetLibrary::CheckNothingIgnored() const {
     if (asked_.count(name) != 0) continue;
     std::string expected = "expected the name of an asset this benchmark uses (" + name + " is not used; the names used: " +
                            names + ")";
-    if (name.rfind("panda_", 0) == 0) {
-      expected = "expected the name of an asset this benchmark uses (the Panda's links and fingers are built in code and "
-                 "cannot be replaced yet; the names used: " + names + ")";
+    const std::vector<std::string>& parts = PandaPartNames();
+    if (name.rfind("panda_", 0) == 0 && std::find(parts.begin(), parts.end(), name) == parts.end()) {
+      expected = "expected one of the Panda's parts (" + PandaPartList() + "), not " + name + "; the names used: " + names;
     }
     throw InputError(binding.spec.source, "", expected);
   }
@@ -817,9 +863,8 @@ const Asset& AssetLibrary::Get(const std::string& name, const std::string& sourc
   }
   if (binding) {
     LoadedAssetMesh loaded = LoadAssetSpec(binding->spec);
-    for (const ProceduralEntry& entry : Registry()) {
-      if (name != entry.name) continue;
-      const double procedural = BoundingBox(entry.make().mesh.vertices).diagonal().norm();
+    if (const std::optional<Asset> built = ProceduralOrPandaPart(name)) {
+      const double procedural = BoundingBox(built->mesh.vertices).diagonal().norm();
       const double file = BoundingBox(loaded.mesh.vertices).diagonal().norm();
       if (!(file <= kSizeFactor * procedural && file >= procedural / kSizeFactor)) {
         throw InputError(binding->spec.source, name,
@@ -829,16 +874,30 @@ const Asset& AssetLibrary::Get(const std::string& name, const std::string& sourc
                              "assets entry or " + name + ".asset.json");
       }
     }
+    Rigid3d asset_from_description;
+    if (PandaAssetFromDescription(name, asset_from_description)) {
+      const double away = BoundingBox(loaded.mesh.vertices).exteriorDistance(Eigen::Vector3d::Zero());
+      if (away > kPandaFrameTolerance) {
+        throw InputError(binding->spec.source, "",
+                         "expected a mesh in the frame of the robot description's " + name +
+                             " (its origin, the joint the link turns about, within " + FormatMetres(kPandaFrameTolerance) +
+                             " of the mesh), but the mesh lies " + FormatMetres(away) +
+                             " from it; docs/scenarios.md, \"Franka Emika Panda\", gives every part's frame");
+      }
+      loaded.mesh = TransformedMesh(loaded.mesh, asset_from_description.rotation, asset_from_description.translation);
+      const Eigen::Vector3d& t = asset_from_description.translation;
+      const double yaw = std::atan2(asset_from_description.rotation(1, 0), asset_from_description.rotation(0, 0));
+      loaded.record["asset_from_description"] = {{"translation", {t.x(), t.y(), t.z()}},
+                                                 {"yaw_deg", yaw * 180.0 / M_PI}};
+    }
     if (binding->from_dir) ++loaded_from_dir_;
     records_[name] = loaded.record;
     Asset asset{name, std::move(loaded.mesh), Material()};
     return cache_.emplace(name, std::move(asset)).first->second;
   }
-  for (const ProceduralEntry& entry : Registry()) {
-    if (name == entry.name) {
-      records_[name] = {{"source", "procedural"}};
-      return cache_.emplace(name, entry.make()).first->second;
-    }
+  if (std::optional<Asset> built = ProceduralOrPandaPart(name)) {
+    records_[name] = {{"source", "procedural"}};
+    return cache_.emplace(name, std::move(*built)).first->second;
   }
   std::string expected = "unknown asset \"" + name + "\"; expected one of: " + KnownNames();
   if (!assets_dir_.empty()) {

@@ -10,6 +10,7 @@
 #include "dataset/scenarios/asset_spec.h"
 #include "dataset/core/mesh.h"
 #include "dataset/core/mesh_io.h"
+#include "dataset/core/rigid3.h"
 
 namespace rrbench {
 
@@ -35,7 +36,9 @@ struct Asset {
 /// script's "assets" entry); the `assets_dir` folder's specs (an entry of DIR/assets.json, or a
 /// sidecar DIR/NAME.asset.json, both read by ParseAssetSpec); a file NAME.ply/.obj/.glb/.gltf/.stl/
 /// .dae in `assets_dir` (extensions tried in that order, loaded with `file_options`); the
-/// procedural asset. A file's own colours or texture are kept, with the default Material. Names
+/// procedural asset (for the Panda's parts, PandaPartNames, the part of MakePandaLinks or
+/// MakePandaFinger; a file replacing one is in its robot-description frame,
+/// PandaAssetFromDescription). A file's own colours or texture are kept, with the default Material. Names
 /// that are not procedural may also come from files. docs/scenarios.md says exactly how.
 class AssetLibrary {
  public:
@@ -49,7 +52,9 @@ class AssetLibrary {
   /// `source` (a scenario file and key path) for an unknown name, listing the known ones; and,
   /// for a file that replaces a procedural asset, naming the asset, both sizes and the units key
   /// when its bounding-box diagonal is more than kSizeFactor times larger or smaller than the
-  /// procedural asset's (a model in millimetres read as metres is 1000 times too large).
+  /// procedural asset's (a model in millimetres read as metres is 1000 times too large); and for
+  /// a file replacing a Panda part, naming the part, when the mesh does not come within 0.1 m of
+  /// its link frame's origin (the mesh is then in the part's frame, PandaAssetFromDescription).
   const Asset& Get(const std::string& name, const std::string& source = "");
 
   /// How far (as a factor either way) a replacing mesh's bounding-box diagonal may be from the
@@ -70,8 +75,7 @@ class AssetLibrary {
   ///   replaces nothing is a mistake, not a choice (unused files beside used ones are allowed:
   ///   one folder may serve several presets);
   /// - a spec added by AddSpec (a script entry) names an asset the benchmark never uses,
-  ///   saying which names it uses (the Panda's links and fingers are built in code and cannot
-  ///   be replaced yet).
+  ///   saying which names it uses (and, for a panda_ name that is not a Panda part, which are).
   void CheckNothingIgnored() const;
 
   /// What every asset used so far came from, by name: {"source": "procedural"} or the
@@ -111,6 +115,21 @@ Asset MakeObstacleBox(const Eigen::Vector3d& size, uint64_t seed);
 /// origin to the next one's, so at any joint angles the parts placed by LinkFrames() touch.
 /// Plausible sizes (radius 0.055 m), white with dark joint rings; per-vertex colours.
 std::vector<Asset> MakePandaLinks();
+/// The Panda's parts a mesh file may replace through AssetLibrary (a script's assets entry, a
+/// sidecar or assets.json entry, or a file NAME.ext in --assets): panda_link0 ... panda_link7,
+/// panda_hand and panda_finger. AssetLibrary::Get of one of them gives the procedural part of
+/// MakePandaLinks / MakePandaFinger when no file replaces it.
+const std::vector<std::string>& PandaPartNames();
+
+/// For a Panda part, `asset_from_description`: where a vertex of a replacing mesh, given in the
+/// frame of the link of Franka's robot description (franka_description's URDF: panda_link0-7,
+/// panda_hand, panda_leftfinger), goes in the part's own frame above. Identity for the links
+/// (their URDF frames are LinkFrames(q)[i - 1], and panda_link0 the base); Rz(-45 deg) for
+/// panda_hand (the URDF's hand frame is the flange turned -45 deg about z); a shift of -0.045 m
+/// along z for panda_finger (the URDF's finger frame lies 0.045 m behind the tool centre point).
+/// Returns false for a name that is not a Panda part.
+bool PandaAssetFromDescription(const std::string& name, Rigid3d& asset_from_description);
+
 /// One finger of the Franka Hand, "panda_finger", in the tool-centre-point frame of a closed
 /// hand (PandaKinematics::ToolCentrePoint): a pad 0.02 (x) by 0.018 (y) by 0.045 (z) m, inner face
 /// on y = 0, reaching to y = +0.018, tip on z = 0, back to z = -0.045 where the hand body ends.

@@ -131,18 +131,32 @@ TEST_CASE("generate records every asset's source and refuses implausible or igno
   const auto markdown = RunRrbench("info " + Quote(temporary / "bench"));
   CHECK_THAT(markdown.out, Catch::Contains("| quad2 | files |") && Catch::Contains("| sugar_box | procedural |"));
 
-  // A script entry for an asset the benchmark does not use (here the Panda's link) is an error.
+  // A script entry replaces a Panda link, recorded like any other asset.
   fs::copy(kTinyPreset.parent_path(), temporary / "scenes");
   WriteBoxObj(temporary / "scenes" / "link.obj", 0.1, 0.1, 0.2);
   std::ofstream(temporary / "scenes" / "tiny_franka.json", std::ios::trunc)
       << R"({"family": "franka", "camera": {"width": 96, "height": 72, "vertical_fov_deg": 50}, "franka": {"frames": 5},
-            "assets": {"panda_link4": {"mesh": "link.obj"}}})";
+            "assets": {"panda_link4": {"mesh": "link.obj", "origin": "bbox_center"}}})";
   const auto panda = RunRrbench("generate --preset " + Quote(temporary / "scenes" / "tiny.json") + " --out " +
-                                Quote(temporary / "panda"));
-  CHECK(panda.exit_code == 2);
-  CHECK_THAT(panda.err, Catch::Contains("tiny_franka.json") && Catch::Contains("panda_link4") && Catch::Contains("Panda"));
-  CHECK(std::count(panda.err.begin(), panda.err.end(), '\n') == 1);
-  CHECK_FALSE(fs::exists(temporary / "panda"));
+                                Quote(temporary / "panda") + " --no-contact-sheets");
+  INFO(panda.err);
+  REQUIRE(panda.exit_code == 0);
+  std::ifstream panda_stream(temporary / "panda" / "benchmark.json");
+  const nlohmann::json panda_assets = nlohmann::json::parse(panda_stream).at("assets");
+  CHECK(panda_assets.at("panda_link4").at("source") == "files");
+  CHECK(panda_assets.at("panda_link4").at("parts")[0].at("file") == (temporary / "scenes" / "link.obj").string());
+  CHECK(panda_assets.at("panda_link3") == nlohmann::json{{"source", "procedural"}});
+  // A Panda name that is no part of it is an error naming the script, the entry and the parts.
+  std::ofstream(temporary / "scenes" / "tiny_franka.json", std::ios::trunc)
+      << R"({"family": "franka", "camera": {"width": 96, "height": 72, "vertical_fov_deg": 50}, "franka": {"frames": 5},
+            "assets": {"panda_link9": {"mesh": "link.obj"}}})";
+  const auto typo = RunRrbench("generate --preset " + Quote(temporary / "scenes" / "tiny.json") + " --out " +
+                               Quote(temporary / "typo"));
+  CHECK(typo.exit_code == 2);
+  CHECK_THAT(typo.err, Catch::Contains("tiny_franka.json") && Catch::Contains("panda_link9") &&
+                           Catch::Contains("panda_hand") && Catch::Contains("panda_finger"));
+  CHECK(std::count(typo.err.begin(), typo.err.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(temporary / "typo"));
 }
 
 }  // namespace

@@ -535,6 +535,63 @@ TEST_CASE("LoadMesh merges the parts of a multi-material OBJ", "[mesh_io]") {
   }
 }
 
+TEST_CASE("LoadMesh keeps the colours of a file's differently coloured materials", "[mesh_io]") {
+  // A robot description's link: white shells and black joints, no texture, no vertex colours.
+  TemporaryDirectory dir;
+  WriteText(dir / "parts.mtl", "newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n");
+  WriteText(dir / "parts.obj",
+            "mtllib parts.mtl\n"
+            "o first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n"
+            "o second\nv 5 0 0\nv 6 0 0\nv 5 1 0\nusemtl blue\nf 4 5 6\n");
+  const Mesh mesh = LoadMesh(dir / "parts.obj");
+  REQUIRE(mesh.colors.size() == mesh.vertices.size());
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d expected = mesh.vertices[i].x() < 2.0 ? Eigen::Vector3d(1, 0, 0) : Eigen::Vector3d(0, 0, 1);
+    CHECK((mesh.colors[i] - expected).norm() < 1e-6);
+  }
+  // One material colour for the whole file: no vertex colours (the asset's material decides).
+  WriteText(dir / "one.mtl", "newmtl red\nKd 1 0 0\n");
+  WriteText(dir / "one.obj", "mtllib one.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n");
+  CHECK(LoadMesh(dir / "one.obj").colors.empty());
+}
+
+TEST_CASE("LoadMesh reads a Collada file in its own coordinates and units, whatever its up_axis", "[mesh_io]") {
+  if (!Assimp::Importer().IsExtensionSupported(".dae")) {
+    WARN("assimp was built without the Collada importer; skipping");
+    return;
+  }
+  // One triangle with a vertex 0.5 m up z, as a Z_UP robot description mesh is written (assimp
+  // alone would turn it y-up), in centimetres (<unit meter="0.01">).
+  const auto collada = [](const std::string& up_axis) {
+    return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>)" + up_axis + R"(</up_axis></asset>
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count="9">0 0 0 10 0 0 0 0 50</float_array>
+      <technique_common><accessor source="#pa" count="3" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n">
+    <instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+  };
+  TemporaryDirectory dir;
+  const std::vector<Eigen::Vector3d> expected = {{0, 0, 0}, {0.1, 0, 0}, {0, 0, 0.5}};
+  for (const char* up_axis : {"Z_UP", "Y_UP"}) {
+    INFO(up_axis);
+    WriteText(dir / "link.dae", collada(up_axis));
+    CHECK(SamePointSet(LoadMesh(dir / "link.dae").vertices, expected, 1e-6));
+  }
+  // The up_axis option turns it like any other file: y up makes file +z the mesh's -y.
+  const std::vector<Eigen::Vector3d> turned = {{0, 0, 0}, {0.1, 0, 0}, {0, -0.5, 0}};
+  CHECK(SamePointSet(LoadMesh(dir / "link.dae", {1.0, "+y"}).vertices, turned, 1e-6));
+}
+
 TEST_CASE("LoadMesh gives parts without vertex colours their material's colour", "[mesh_io]") {
   if (!Assimp::Importer().IsExtensionSupported(".gltf")) {
     WARN("assimp was built without the glTF importer; skipping");

@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <array>
 
 #include "dataset/bop/bop_models.h"
 #include "dataset/core/content_hash.h"
@@ -476,8 +477,15 @@ TEST_CASE("A script entry for an asset the benchmark does not use is an error", 
   library.Get("sugar_box");
   library.Get("table");
   const std::string message = ErrorOf([&] { library.CheckNothingIgnored(); });
-  CHECK_THAT(message, Catch::Contains("scenes/mine.json: assets.panda_link3") && Catch::Contains("Panda") &&
+  CHECK_THAT(message, Catch::Contains("scenes/mine.json: assets.panda_link3") && Catch::Contains("not used") &&
                           Catch::Contains("sugar_box, table"));
+  // A panda_ name that is no Panda part says which are.
+  AssetLibrary typo;
+  spec.source = "scenes/mine.json: assets.panda_link8";
+  typo.AddSpec("panda_link8", spec, "scenes/mine.json");
+  typo.Get("panda_link3");
+  CHECK_THAT(ErrorOf([&] { typo.CheckNothingIgnored(); }),
+             Catch::Contains("assets.panda_link8") && Catch::Contains("panda_link0") && Catch::Contains("panda_finger"));
   AssetLibrary used;
   used.AddSpec("sugar_box", spec, "scenes/mine.json");
   used.Get("sugar_box");
@@ -550,6 +558,122 @@ TEST_CASE("Panda links form a chain without gaps and the finger reaches the tool
     const std::vector<Eigen::Vector3d> points = SurfacePointsIn(links[i].mesh, ready[i], 200 + i);
     CHECK(SetDistance(points, {ready[i + 1].translation}) < 0.07);
   }
+}
+
+}  // namespace
+}  // namespace rrbench
+
+namespace rrbench {
+namespace {
+
+Rigid3d RotX(double angle) { return Rigid3d(AxisAngleRotation(Eigen::Vector3d::UnitX(), angle), Eigen::Vector3d::Zero()); }
+Rigid3d RotZ(double angle) { return Rigid3d(AxisAngleRotation(Eigen::Vector3d::UnitZ(), angle), Eigen::Vector3d::Zero()); }
+Rigid3d Shift(double x, double y, double z) { return Rigid3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, y, z)); }
+
+// The frames of franka_description's URDF (franka_ros, robots/common/franka_arm.xacro and
+// franka_hand.xacro, as franka_robot.xacro joins them): joint origins xyz and rpy (all rolls).
+struct UrdfFrames {
+  std::array<Rigid3d, 8> links;  // panda_link1 ... panda_link8
+  Rigid3d hand, left_finger, right_finger_visual;
+};
+UrdfFrames FrankaDescriptionFrames(const PandaJoints& q, double opening) {
+  const double origins[7][4] = {{0, 0, 0.333, 0},         {0, 0, 0, -M_PI / 2},    {0, -0.316, 0, M_PI / 2},
+                                {0.0825, 0, 0, M_PI / 2}, {-0.0825, 0.384, 0, -M_PI / 2}, {0, 0, 0, M_PI / 2},
+                                {0.088, 0, 0, M_PI / 2}};
+  UrdfFrames frames;
+  Rigid3d link;  // panda_link0, the base
+  for (int i = 0; i < 7; ++i) {
+    link = link * Shift(origins[i][0], origins[i][1], origins[i][2]) * RotX(origins[i][3]) * RotZ(q[i]);
+    frames.links[i] = link;
+  }
+  frames.links[7] = link * Shift(0, 0, 0.107);
+  frames.hand = frames.links[7] * RotZ(-M_PI / 4);
+  frames.left_finger = frames.hand * Shift(0, 0, 0.0584) * Shift(0, opening, 0);
+  // The right finger's joint moves along -y and its visual is turned by pi about z.
+  frames.right_finger_visual = frames.hand * Shift(0, 0, 0.0584) * Shift(0, -opening, 0) * RotZ(M_PI);
+  return frames;
+}
+
+bool Near(const Rigid3d& a, const Rigid3d& b) {
+  return (a.rotation - b.rotation).norm() < 1e-9 && (a.translation - b.translation).norm() < 1e-9;
+}
+
+TEST_CASE("The Panda's part frames are those of Franka's robot description", "[assets][panda]") {
+  // A mesh of the description's link L, placed at (our pose of part L) * asset_from_description,
+  // lands where the URDF puts it, at any joint angles and opening.
+  Rng rng(15);
+  for (int trial = 0; trial < 5; ++trial) {
+    PandaJoints q;
+    for (int i = 0; i < 7; ++i) q[i] = rng.Uniform(PandaKinematics::LowerLimits()[i], PandaKinematics::UpperLimits()[i]);
+    const double opening = rng.Uniform(0.0, PandaKinematics::kFingerMaxOpening);
+    const UrdfFrames urdf = FrankaDescriptionFrames(q, opening);
+    const std::array<Rigid3d, 8> ours = PandaKinematics::LinkFrames(q);
+    Rigid3d mount;
+    for (int i = 0; i < 7; ++i) {
+      REQUIRE(PandaAssetFromDescription("panda_link" + std::to_string(i + 1), mount));
+      CHECK(Near(ours[i] * mount, urdf.links[i]));
+    }
+    REQUIRE(PandaAssetFromDescription("panda_link0", mount));
+    CHECK(Near(mount, Rigid3d()));
+    REQUIRE(PandaAssetFromDescription("panda_hand", mount));
+    CHECK(Near(ours[7] * mount, urdf.hand));
+    // The fingers as the Franka scene places MakePandaFinger (franka_scenario.cpp).
+    const Rigid3d tcp = PandaKinematics::ToolCentrePoint(q);
+    const Rigid3d left = tcp * Shift(0, opening, 0);
+    const Rigid3d right = tcp * Rigid3d(AxisAngleRotation(Eigen::Vector3d::UnitZ(), M_PI), Eigen::Vector3d(0, -opening, 0));
+    REQUIRE(PandaAssetFromDescription("panda_finger", mount));
+    CHECK(Near(left * mount, urdf.left_finger));
+    CHECK(Near(right * mount, urdf.right_finger_visual));
+  }
+  Rigid3d mount;
+  CHECK_FALSE(PandaAssetFromDescription("panda_link8", mount));
+  CHECK_FALSE(PandaAssetFromDescription("sugar_box", mount));
+  CHECK(PandaPartNames().size() == 10);
+}
+
+TEST_CASE("A mesh replaces a Panda part in its description frame; a wrong one is refused", "[assets][panda]") {
+  testing::TemporaryDirectory folder;
+  // Procedural without a file: the very parts of MakePandaLinks and MakePandaFinger.
+  AssetLibrary plain;
+  const std::vector<Asset> links = MakePandaLinks();
+  for (const Asset& link : links) CHECK(SameMesh(plain.Get(link.name).mesh, link.mesh));
+  CHECK(SameMesh(plain.Get("panda_finger").mesh, MakePandaFinger().mesh));
+  CHECK(plain.Records().at("panda_hand") == nlohmann::json{{"source", "procedural"}});
+
+  // A hand 0.2 m across the fingers' direction (the description's hand frame has the fingers
+  // along y), 0.06 thick, 0.07 high from the flange.
+  WriteCentredBoxObj(folder / "panda_hand.obj", {0.06, 0.2, 0.07});
+  WriteCentredBoxObj(folder / "panda_link4.obj", {0.12, 0.12, 0.3});
+  AssetLibrary library(folder.path());
+  const Eigen::AlignedBox3d hand = Bounds(library.Get("panda_hand"));
+  // Turned by -45 degrees into the flange frame: a corner (0.03, 0.1) goes to
+  // ((0.03 + 0.1) / sqrt 2, (0.1 - 0.03) / sqrt 2).
+  CHECK(hand.max().x() == Approx(0.13 / std::sqrt(2.0)).margin(1e-9));
+  CHECK(hand.max().y() == Approx(0.13 / std::sqrt(2.0)).margin(1e-9));
+  CHECK(hand.max().z() == Approx(0.07).margin(1e-9));
+  const nlohmann::json& record = library.Records().at("panda_hand");
+  CHECK(record.at("source") == "files");
+  CHECK(record.at("asset_from_description").at("yaw_deg").get<double>() == Approx(-45.0));
+  CHECK((Bounds(library.Get("panda_link4")).sizes() - Eigen::Vector3d(0.12, 0.12, 0.3)).norm() < 1e-9);
+  CHECK_NOTHROW(library.CheckNothingIgnored());
+
+  // Far from its link frame's origin (a link exported in the robot's base frame): refused.
+  testing::TemporaryDirectory far;
+  WriteCentredBoxObj(far / "panda_link6.obj", {0.1, 0.1, 0.1});
+  {
+    const Mesh box = LoadMesh(far / "panda_link6.obj");
+    Mesh moved = TransformedMesh(box, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.4, 0.0, 0.9));
+    WritePly(moved, far / "panda_link5.ply");
+  }
+  AssetLibrary away(far.path());
+  CHECK_NOTHROW(away.Get("panda_link6"));
+  CHECK_THAT(ErrorOf([&] { away.Get("panda_link5"); }),
+             Catch::Contains("panda_link5") && Catch::Contains("frame") && Catch::Contains("0.100 m"));
+  // In millimetres read as metres: the size check names the units key.
+  testing::TemporaryDirectory millimetres;
+  WriteCentredBoxObj(millimetres / "panda_finger.obj", {20, 18, 45});
+  CHECK_THAT(ErrorOf([&] { AssetLibrary(millimetres.path()).Get("panda_finger"); }),
+             Catch::Contains("panda_finger") && Catch::Contains("units"));
 }
 
 }  // namespace

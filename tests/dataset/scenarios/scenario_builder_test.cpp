@@ -4,6 +4,9 @@
 
 #include "dataset/scenarios/ground_routes.h"
 #include "dataset/scenarios/panda_kinematics.h"
+#include "support/temporary_directory.h"
+
+#include <fstream>
 
 namespace rrbench {
 namespace {
@@ -107,6 +110,75 @@ TEST_CASE("The Panda stays inside its joint limits and its gripper reaches every
     CHECK(build.tracked_names.size() <= 4);
   }
   CHECK(picks_checked == 4);
+}
+
+// The scene object whose mesh is called `name`.
+const SceneObject& ObjectOfMesh(const SceneDescription& description, const std::string& name) {
+  for (const SceneObject& object : description.objects) {
+    if (description.mesh_names.at(object.mesh) == name) return object;
+  }
+  FAIL("no object of mesh " << name);
+  return description.objects.front();
+}
+
+TEST_CASE("A mesh replacing a Panda link is placed in that link's frame and changes nothing else", "[scenario_builder][panda]") {
+  const ScenarioScript script = ReadScenarioScript(kScenes / "franka" / "pick_place.json");
+  VideoSpec spec;
+  spec.frames = 60;
+  AssetLibrary procedural;
+  const VideoBuild before = BuildVideo(script, spec, 6, procedural);
+  // A link 4 that no procedural part resembles: a box off its joint axis, [0.02, 0.07] x
+  // [0.01, 0.05] x [-0.05, 0.25] in the link frame (the description's panda_link4).
+  testing::TemporaryDirectory folder;
+  {
+    std::ofstream obj(folder / "panda_link4.obj");
+    for (double x : {0.02, 0.07}) {
+      for (double y : {0.01, 0.05}) {
+        for (double z : {-0.05, 0.25}) obj << "v " << x << " " << y << " " << z << "\n";
+      }
+    }
+    obj << "f 1 2 4\nf 1 4 3\nf 5 7 8\nf 5 8 6\nf 1 5 6\nf 1 6 2\nf 3 4 8\nf 3 8 7\nf 1 3 7\nf 1 7 5\n"
+           "f 2 6 8\nf 2 8 4\n";
+  }
+  AssetLibrary replaced(folder.path());
+  const VideoBuild after = BuildVideo(script, spec, 6, replaced);
+  CHECK_NOTHROW(replaced.CheckNothingIgnored());
+  CHECK(replaced.Records().at("panda_link4").at("source") == "files");
+  CHECK(replaced.Records().at("panda_link3").at("source") == "procedural");
+
+  // Everything but link 4's mesh is the same: meshes, objects, poses, camera.
+  const SceneDescription &a = before.description, &b = after.description;
+  REQUIRE(a.meshes.size() == b.meshes.size());
+  REQUIRE(a.mesh_names == b.mesh_names);
+  for (size_t m = 0; m < a.meshes.size(); ++m) {
+    INFO(a.mesh_names[m]);
+    CHECK((a.meshes[m].vertices == b.meshes[m].vertices) == (a.mesh_names[m] != "panda_link4"));
+  }
+  REQUIRE(a.objects.size() == b.objects.size());
+  for (size_t i = 0; i < a.objects.size(); ++i) {
+    REQUIRE(a.objects[i].mesh == b.objects[i].mesh);
+    REQUIRE(a.objects[i].world_from_obj.size() == b.objects[i].world_from_obj.size());
+    for (size_t f = 0; f < a.objects[i].world_from_obj.size(); ++f) {
+      REQUIRE(a.objects[i].world_from_obj[f].ToMatrix() == b.objects[i].world_from_obj[f].ToMatrix());
+    }
+  }
+  REQUIRE(before.arm_joints == after.arm_joints);
+
+  // Link 4's box in the world follows the link frame of the kinematics, frame by frame: its
+  // corners are where LinkFrames(q)[3] (the description's panda_link4) puts the file's corners.
+  const SceneObject& link4 = ObjectOfMesh(b, "panda_link4");
+  const Mesh& mesh = b.meshes.at(link4.mesh);
+  REQUIRE(mesh.vertices.size() == 8);
+  const Rigid3d world_from_base(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, script.franka.table_height));
+  double largest_motion = 0.0;
+  for (size_t f = 0; f < after.arm_joints.size(); ++f) {
+    const Rigid3d world_from_link = world_from_base * PandaKinematics::LinkFrames(after.arm_joints[f])[3];
+    for (const Eigen::Vector3d& vertex : mesh.vertices) {
+      CHECK((link4.world_from_obj[f] * vertex - world_from_link * vertex).norm() < 1e-9);
+    }
+    largest_motion = std::max(largest_motion, (world_from_link.translation - link4.world_from_obj[0].translation).norm());
+  }
+  CHECK(largest_motion > 0.05);  // the arm moved during the video, and the box with it
 }
 
 TEST_CASE("Building a video is deterministic in its seed", "[scenario_builder]") {
