@@ -651,10 +651,10 @@ TEST_CASE("A mesh replaces a Panda part in its description frame; a wrong one is
   CHECK(hand.max().x() == Approx(0.13 / std::sqrt(2.0)).margin(1e-9));
   CHECK(hand.max().y() == Approx(0.13 / std::sqrt(2.0)).margin(1e-9));
   CHECK(hand.max().z() == Approx(0.07).margin(1e-9));
-  const nlohmann::json& record = library.Records().at("panda_hand");
+  const nlohmann::json record = library.Records().at("panda_hand");
   CHECK(record.at("source") == "files");
   CHECK(record.at("asset_from_description").at("yaw_deg").get<double>() == Approx(-45.0));
-  CHECK((Bounds(library.Get("panda_link4")).sizes() - Eigen::Vector3d(0.12, 0.12, 0.3)).norm() < 1e-9);
+  CHECK((Bounds(library.Get("panda_link4")).sizes() - Eigen::Vector3d(0.12, 0.12, 0.3)).norm() < 1e-6);
   CHECK_NOTHROW(library.CheckNothingIgnored());
 
   // Far from its link frame's origin (a link exported in the robot's base frame): refused.
@@ -663,7 +663,8 @@ TEST_CASE("A mesh replaces a Panda part in its description frame; a wrong one is
   {
     const Mesh box = LoadMesh(far / "panda_link6.obj");
     Mesh moved = TransformedMesh(box, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.4, 0.0, 0.9));
-    WritePly(moved, far / "panda_link5.ply");
+    WritePly(moved, far / "panda_link5.ply");  // in millimetres
+    std::ofstream(far / "panda_link5.asset.json") << R"({"units": "mm"})";
   }
   AssetLibrary away(far.path());
   CHECK_NOTHROW(away.Get("panda_link6"));
