@@ -133,8 +133,10 @@ TEST_CASE("rrtrack's detector and depth proposals find the object where it reapp
           "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const int before = 8, absent = 4, after = 6;
-  // The same aspect as before the loss, 6 cm away in the image: the detector's first view holds it.
-  const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0);
+  // The same aspect as before the loss, 10 cm away in the image: the detector's first view holds
+  // it, and the local hypothesis around the last pose does not reach it (at 6 cm it does, since
+  // the refiner weighs depth by its noise at range, and its pose is accepted first).
+  const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0, Eigen::Vector3d(0.09, -0.04, 0.5));
   const ObjectModel object{asset.mesh, asset.info, asset.name};
   const testing::TestView& first = sequence.views.front();
   // Each search alone (the segmenter's blob search when neither runs): its regions reach the
