@@ -2,6 +2,7 @@
 
 #include "dataset/bop/bop_scene.h"
 #include "dataset/bop/bop_targets.h"
+#include "dataset/core/decimal_id.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 
@@ -118,13 +119,9 @@ GroundTruth ReadScoringContext(const fs::path& path) {
   for (const auto& item : document["objects"].items()) {
     const JsonReader entry = root["objects"][item.key()];
     entry.RejectUnknownKeys({"name", "family"});
-    int obj_id = 0;
-    try {
-      obj_id = std::stoi(item.key());
-    } catch (const std::exception&) {
-      entry.Fail("an integer obj_id as key");
-    }
-    truth.objects[obj_id] = ObjectInfo{entry["name"].String(), entry["family"].String()};
+    const std::optional<int> obj_id = ParseDecimalId(item.key());
+    if (!obj_id || *obj_id <= 0) entry.Fail("expected a positive integer obj_id as key");
+    truth.objects[*obj_id] = ObjectInfo{entry["name"].String(), entry["family"].String()};
   }
   const JsonReader events = root["events"];
   for (size_t i = 0; i < events.Size(); ++i) {

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "dataset/core/atomic_file.h"
+#include "dataset/core/decimal_id.h"
 #include "dataset/core/file_rotation.h"
 #include "dataset/core/input_error.h"
 
@@ -66,18 +66,15 @@ Rigid3d ReadObInCamFile(const fs::path& path, bool* projected) {
 }  // namespace
 
 std::vector<FrameResult> ReadObInCamFolder(const fs::path& folder, int scene_id, int obj_id) {
-  static const std::regex kFrameName(R"(\d+)");
   std::vector<FrameResult> results;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
     if (!entry.is_regular_file() || entry.path().extension() != ".txt") continue;
-    const std::string stem = entry.path().stem().string();
-    if (!std::regex_match(stem, kFrameName)) {
-      throw InputError(entry.path().string(), "", "a file named <im_id>.txt with a decimal image id");
-    }
+    const std::optional<int> im_id = ParseDecimalId(entry.path().stem().string());
+    if (!im_id) throw InputError(entry.path().string(), "", "a file named <im_id>.txt with a decimal image id");
     FrameResult result;
     result.scene_id = scene_id;
     result.obj_id = obj_id;
-    result.im_id = std::stoi(stem);
+    result.im_id = *im_id;
     result.score = 1.0;
     result.cam_from_obj = ReadObInCamFile(entry.path(), &result.rotation_projected);
     results.push_back(result);
@@ -111,7 +108,6 @@ MethodResults LoadResults(const fs::path& path, const std::string& method) {
     loaded.files = files;
     return loaded;
   }
-  static const std::regex kEpisodeFolder(R"((\d+)_(\d+))");
   std::vector<fs::path> folders;
   for (const fs::directory_entry& entry : fs::recursive_directory_iterator(path)) {
     if (entry.is_directory() && entry.path().filename() == "ob_in_cam") folders.push_back(entry.path());
@@ -121,12 +117,13 @@ MethodResults LoadResults(const fs::path& path, const std::string& method) {
     throw InputError(path.string(), "", "a .jsonl or .csv results file, or <scene_id>_<obj_id>/ob_in_cam/ folders");
   }
   for (const fs::path& folder : folders) {
-    std::smatch match;
     const std::string parent = folder.parent_path().filename().string();
-    if (!std::regex_match(parent, match, kEpisodeFolder)) {
-      throw InputError(folder.string(), "", "a parent folder named <scene_id>_<obj_id>");
-    }
-    const std::vector<FrameResult> frames = ReadObInCamFolder(folder, std::stoi(match[1]), std::stoi(match[2]));
+    const size_t underscore = parent.find('_');
+    const std::optional<int> scene_id = ParseDecimalId(std::string_view(parent).substr(0, underscore));
+    const std::optional<int> obj_id =
+        underscore == std::string::npos ? std::nullopt : ParseDecimalId(std::string_view(parent).substr(underscore + 1));
+    if (!scene_id || !obj_id) throw InputError(folder.string(), "", "a parent folder named <scene_id>_<obj_id>");
+    const std::vector<FrameResult> frames = ReadObInCamFolder(folder, *scene_id, *obj_id);
     loaded.results.insert(loaded.results.end(), frames.begin(), frames.end());
     for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
       if (entry.is_regular_file() && entry.path().extension() == ".txt") loaded.files.push_back(entry.path());

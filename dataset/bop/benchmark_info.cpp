@@ -1,6 +1,7 @@
 #include "dataset/bop/benchmark_info.h"
 
 #include "dataset/core/atomic_file.h"
+#include "dataset/core/decimal_id.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 
@@ -40,16 +41,10 @@ BenchmarkInfo ReadBenchmarkInfo(const std::filesystem::path& bench_dir) {
     objects.ExpectObject();
     for (const auto& item : objects.value().items()) {
       const JsonReader entry = objects[item.key()];
-      size_t end = 0;
-      int obj_id = 0;
-      try {
-        obj_id = std::stoi(item.key(), &end);
-      } catch (const std::exception&) {
-        end = 0;
-      }
-      if (end != item.key().size() || obj_id <= 0) entry.Fail("expected a positive integer obj_id as key");
+      const std::optional<int> obj_id = ParseDecimalId(item.key());
+      if (!obj_id || *obj_id <= 0) entry.Fail("expected a positive integer obj_id as key");
       entry.RejectUnknownKeys({"name", "family"});
-      info.objects[obj_id] = ObjectInfo{entry["name"].String(), entry["family"].String()};
+      info.objects[*obj_id] = ObjectInfo{entry["name"].String(), entry["family"].String()};
     }
   }
   info.extra = UnknownMembers(document, {"format_version", "preset", "seed", "generator_version", "families", "objects"});

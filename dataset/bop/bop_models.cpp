@@ -7,7 +7,9 @@
 
 #include "dataset/core/atomic_file.h"
 #include "dataset/bop/bop_scene.h"
+#include "dataset/core/decimal_id.h"
 #include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 
 namespace rrbench {
 namespace {
@@ -50,11 +52,9 @@ Eigen::Vector3d ReadVector3(const nlohmann::json& value, const std::string& file
 
 int ParseObjectId(const std::string& key, const std::string& file) {
   const std::string field = "\"" + key + "\"";
-  if (key.empty() || key.size() > 9 ||
-      key.find_first_not_of("0123456789") != std::string::npos) {
-    throw InputError(file, field, "expected an object id (a non-negative integer) as key");
-  }
-  return std::stoi(key);
+  const std::optional<int> id = ParseDecimalId(key);
+  if (!id) throw InputError(file, field, "expected an object id (a non-negative integer) as key");
+  return *id;
 }
 
 ModelInfo ReadEntry(const nlohmann::json& entry, const std::string& file,
@@ -155,13 +155,7 @@ std::filesystem::path ModelPath(const std::filesystem::path& models_dir, int obj
 std::map<int, ModelInfo> ReadModelsInfo(const std::filesystem::path& models_dir) {
   const std::filesystem::path path = models_dir / "models_info.json";
   const std::string file = path.string();
-  const std::string text = ReadFileToString(path);
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& exception) {
-    throw InputError(file, "", std::string("expected valid JSON (") + exception.what() + ")");
-  }
+  const nlohmann::json root = ReadJsonFile(path);
   if (!root.is_object()) {
     throw InputError(file, "", "expected an object keyed by object id, got " + TypeName(root));
   }

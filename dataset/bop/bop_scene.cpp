@@ -15,6 +15,7 @@
 
 #include "dataset/core/atomic_file.h"
 #include "dataset/core/file_rotation.h"
+#include "dataset/core/decimal_id.h"
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 
@@ -24,17 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 
 int ParseImageId(const std::string& key, const std::string& file) {
-  size_t end = 0;
-  int id = -1;
-  try {
-    id = std::stoi(key, &end);
-  } catch (const std::exception&) {
-    end = 0;
-  }
-  if (end != key.size() || id < 0) {
-    throw InputError(file, key, "expected a non-negative integer image id as key");
-  }
-  return id;
+  const std::optional<int> id = ParseDecimalId(key);  // digits only: std::stoi took " 1" and "+1"
+  if (!id) throw InputError(file, key, "expected a non-negative integer image id as key");
+  return *id;
 }
 
 Eigen::Matrix3d ReadRotation(const JsonReader& reader, int& projected) {

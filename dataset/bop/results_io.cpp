@@ -131,14 +131,9 @@ std::vector<FrameResult> ReadResultsJsonl(const fs::path& path) {
   const std::string file = path.string();
   std::vector<FrameResult> results;
   ForEachNumberedLine(text, [&](const std::string& line, int, const std::string& where) {
-    nlohmann::json document;
-    try {
-      document = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error& error) {
-      throw InputError(file, where, "expected one JSON object (parse error at byte " + std::to_string(error.byte) + ")");
-    } catch (const nlohmann::json::exception& error) {  // found by fuzzing: a number like 7e777
-      throw InputError(file, where, std::string("expected one JSON object (") + error.what() + ")");
-    }
+    // ParseJson: the nesting limit of every JSON file (a line nested a million deep would
+    // overflow the stack when `signals` is copied) and a number like 7e777 (found by fuzzing).
+    const nlohmann::json document = ParseJson(line, file, where);
     const JsonReader entry(document, file, where);
     entry.RejectUnknownKeys({"scene_id", "im_id", "obj_id", "episode_id", "score", "cam_R_m2c", "cam_t_m2c",
                              "time_s", "state", "module_ms", "signals"});

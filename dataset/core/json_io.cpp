@@ -42,20 +42,21 @@ int JsonDepth(const std::string& text) {
 
 }  // namespace
 
-nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
-  const std::string text = ReadFileToString(path);
+nlohmann::json ParseJson(const std::string& text, const std::string& file, const std::string& where) {
   if (JsonDepth(text) > kMaxJsonDepth) {
-    throw InputError(path.string(), "",
-                     "expected JSON nested at most " + std::to_string(kMaxJsonDepth) + " levels deep");
+    throw InputError(file, where, "expected JSON nested at most " + std::to_string(kMaxJsonDepth) + " levels deep");
   }
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(path.string(), "",
-                     "expected valid JSON (parse error at byte " + std::to_string(error.byte) + ")");
+    throw InputError(file, where, "expected valid JSON (parse error at byte " + std::to_string(error.byte) + ")");
   } catch (const nlohmann::json::exception& error) {  // e.g. out_of_range: a number like 1e999
-    throw InputError(path.string(), "", std::string("expected valid JSON (") + error.what() + ")");
+    throw InputError(file, where, std::string("expected valid JSON (") + error.what() + ")");
   }
+}
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
+  return ParseJson(ReadFileToString(path), path.string());
 }
 
 void WriteJsonFile(const nlohmann::json& value, const std::filesystem::path& path, int indent) {

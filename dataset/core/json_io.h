@@ -11,6 +11,12 @@ namespace rrbench {
 /// malformed (with the parser's byte position).
 nlohmann::json ReadJsonFile(const std::filesystem::path& path);
 
+/// Parses `text` (a file's contents, or one line of a JSONL file) as ReadJsonFile does: a
+/// document nested deeper than 256 levels is refused before it is parsed (nlohmann copies and
+/// prints nested values recursively), malformed JSON or a number out of range is an InputError
+/// naming `file` and `where` (e.g. "line 3").
+nlohmann::json ParseJson(const std::string& text, const std::string& file, const std::string& where = "");
+
 /// Writes `value` atomically, pretty-printed with `indent` spaces (or compact when negative),
 /// followed by a newline. Doubles are written with round-trip precision.
 void WriteJsonFile(const nlohmann::json& value, const std::filesystem::path& path, int indent = 2);

@@ -13,6 +13,7 @@
 
 #include "dataset/core/atomic_file.h"
 #include "dataset/core/input_error.h"
+#include "dataset/core/json_io.h"
 #include "dataset/core/random.h"
 
 namespace rrbench {
@@ -151,7 +152,7 @@ std::optional<std::vector<GtInfo>> ReadCompleteFrame(const fs::path& scene_dir, 
   const fs::path record = RecordPath(scene_dir, image_id);
   if (!fs::exists(record)) return std::nullopt;
   try {
-    const nlohmann::json json = nlohmann::json::parse(ReadFileToString(record));
+    const nlohmann::json json = ReadJsonFile(record);  // the nesting limit of every JSON file
     if (json.at("signature").get<std::string>() != signature) return std::nullopt;
     const nlohmann::json& list = json.at("gt_info");
     if (static_cast<int>(list.size()) != gt_count) return std::nullopt;

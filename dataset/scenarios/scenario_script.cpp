@@ -24,6 +24,23 @@ std::array<int, 2> ReadIntRange(const JsonReader& reader) {
   return {values[0], values[1]};
 }
 
+// Frames per video: at least 2; at most kMaxFrames (about 55 minutes at 30 Hz, far beyond any
+// benchmark video), so that a script asking for 2147483647 frames is refused here rather than
+// allocating per frame in the generator (issue 16, docs/fuzzing.md).
+constexpr int kMaxFrames = 100000;
+
+void CheckFrameCount(const JsonReader& reader, int frames) {
+  if (frames < 2 || frames > kMaxFrames) {
+    reader.Fail("expected 2 to " + std::to_string(kMaxFrames) + " frames, got " + std::to_string(frames));
+  }
+}
+
+int ReadFrameCount(const JsonReader& reader) {
+  const int frames = reader.Int();
+  CheckFrameCount(reader, frames);
+  return frames;
+}
+
 std::vector<std::string> ReadStrings(const JsonReader& reader, bool allow_empty = false) {
   std::vector<std::string> strings;
   for (size_t i = 0; i < reader.Size(); ++i) strings.push_back(reader[i].String());
@@ -69,8 +86,7 @@ void ReadAnnotation(const JsonReader& reader, EventAnnotationOptions& options, c
 void ReadFranka(const JsonReader& reader, FrankaScript& script) {
   reader.RejectUnknownKeys({"frames", "objects", "objects_per_video", "camera_height", "camera_arc_deg",
                             "camera_radius", "table_height", "seconds_per_pick"});
-  if (reader.Has("frames")) script.frames = reader["frames"].Int();
-  if (script.frames < 2) reader["frames"].Fail("expected at least 2 frames");
+  if (reader.Has("frames")) script.frames = ReadFrameCount(reader["frames"]);
   if (reader.Has("objects")) script.objects = ReadStrings(reader["objects"]);
   if (reader.Has("objects_per_video")) script.objects_per_video = ReadIntRange(reader["objects_per_video"]);
   if (script.objects_per_video[0] < 1) reader["objects_per_video"].Fail("expected at least one object");
@@ -87,8 +103,10 @@ void ReadDrone(const JsonReader& reader, DroneScript& script) {
   reader.RejectUnknownKeys({"frames", "drones", "layouts", "gates", "max_speed", "max_acceleration",
                             "max_body_rate_deg_s", "max_yaw_rate_deg_s", "course_radius",
                             "flight_height", "pillars", "camera_lag_s", "shake_deg", "camera_height"});
-  if (reader.Has("frames")) script.frames = ReadIntRange(reader["frames"]);
-  if (script.frames[0] < 2) reader["frames"].Fail("expected at least 2 frames");
+  if (reader.Has("frames")) {
+    script.frames = ReadIntRange(reader["frames"]);
+    for (size_t i = 0; i < 2; ++i) CheckFrameCount(reader["frames"][i], script.frames[i]);
+  }
   if (reader.Has("drones")) script.drones = ReadStrings(reader["drones"]);
   if (reader.Has("layouts")) {
     script.layouts = ReadStrings(reader["layouts"]);
@@ -126,8 +144,7 @@ void ReadDrone(const JsonReader& reader, DroneScript& script) {
 void ReadDingo(const JsonReader& reader, DingoScript& script) {
   reader.RejectUnknownKeys({"frames", "robots", "colors", "scene_radius", "obstacles", "max_obstacle_height",
                             "robot_speed", "camera_height", "camera_orbit_deg"});
-  if (reader.Has("frames")) script.frames = reader["frames"].Int();
-  if (script.frames < 2) reader["frames"].Fail("expected at least 2 frames");
+  if (reader.Has("frames")) script.frames = ReadFrameCount(reader["frames"]);
   if (reader.Has("robots")) script.robots = reader["robots"].Int();
   if (reader.Has("colors")) script.colors = ReadStrings(reader["colors"]);
   if (script.robots < 1 || script.robots > static_cast<int>(script.colors.size())) {
@@ -239,8 +256,7 @@ Preset ReadPreset(const std::filesystem::path& path) {
         VideoSpec video;
         if (spec.Has("objects")) video.objects = ReadStrings(spec["objects"]);
         if (spec.Has("layout")) video.layout = spec["layout"].String();
-        if (spec.Has("frames")) video.frames = spec["frames"].Int();
-        if (spec.Has("frames") && video.frames < 2) spec["frames"].Fail("expected at least 2 frames");
+        if (spec.Has("frames")) video.frames = ReadFrameCount(spec["frames"]);
         if (spec.Has("variant")) video.variant = spec["variant"].Int();
         if (video.variant < 0) spec["variant"].Fail("expected a non-negative integer");
         family.videos.push_back(video);

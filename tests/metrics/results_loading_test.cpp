@@ -178,8 +178,17 @@ TEST_CASE("FoundationPose ob_in_cam folders load as 4x4 matrices in metres", "[r
     CHECK_THROWS_AS(LoadResults(dir), InputError);
   }
   SECTION("a folder not named <scene_id>_<obj_id>") {
-    WriteFileAtomically(dir / "scene1" / "ob_in_cam" / "000001.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
-    CHECK_THROWS_AS(LoadResults(dir), InputError);
+    for (const char* name : {"scene1", "000001_", "_000002", "000001_000002_3", "99999999999_000002"}) {
+      const testing::TemporaryDirectory other;
+      WriteFileAtomically(other.path() / name / "ob_in_cam" / "000001.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
+      INFO(name);
+      CHECK_THROWS_WITH(LoadResults(other.path()), Catch::Contains("a parent folder named <scene_id>_<obj_id>"));
+    }
+  }
+  // Issue 16: a frame name past the int range made std::stoi throw std::out_of_range, not an InputError.
+  SECTION("a frame file whose name is no image id") {
+    WriteFileAtomically(dir / "000001_000002" / "ob_in_cam" / "99999999999.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
+    CHECK_THROWS_WITH(LoadResults(dir), Catch::Contains("99999999999.txt") && Catch::Contains("decimal image id"));
   }
 }
 

@@ -101,5 +101,58 @@ TEST_CASE("An output location that cannot be written gives one line and exit 2",
   }
 }
 
+// Runs rrbench with `arguments` as if its disk were full after `kilobytes`: the file size limit
+// (RLIMIT_FSIZE) makes every write past it fail with EFBIG, SIGXFSZ ignored. stderr goes
+// through a pipe, which the limit does not cover, so that the error line itself is kept.
+testing::CommandOutput RunWithFullDisk(const std::string& arguments, const fs::path& scratch, int kilobytes) {
+  const fs::path script = scratch / "full_disk.sh";
+  const fs::path stderr_file = scratch / "stderr";
+  WriteFileAtomically(script, "set -o pipefail\n( ulimit -f " + std::to_string(kilobytes) + "; trap '' XFSZ; exec '" +
+                                  RRBENCH_BINARY + "' " + arguments + " 2>&1 >/dev/null </dev/null ) | cat >" +
+                                  Quote(stderr_file) + "\n");
+  const int status = std::system(("bash " + Quote(script)).c_str());
+  testing::CommandOutput result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.err = ReadFileToString(stderr_file);
+  return result;
+}
+
+// Issue 16 item 7: a full output location gives one clear line, exit code 2, and leaves no file
+// half-written: each output is complete or absent, and no temporary stays behind.
+TEST_CASE("A full disk gives one line and exit 2, and leaves no half-written file", "[track_command][interrupted]") {
+  testing::TemporaryDirectory directory;
+  const fs::path bench = directory.path() / "bench";
+  testing::WriteTinyBenchmark(bench);
+  const fs::path config = directory.path() / "config.json";
+  WriteJsonFile({{"type", "poseonly"}, {"viewpoint_model", {{"n_divides", 2}, {"image_size", 96}}}}, config);
+  const std::string track = "track --bench " + Quote(bench) + " --tracker poseonly --config " + Quote(config) + " --out ";
+  const fs::path whole = directory.path() / "whole";
+  REQUIRE(RunRrbench(track + Quote(whole)).exit_code == 0);
+  const std::string eval = "eval --bench " + Quote(bench) + " --results " + Quote(whole / "results.jsonl") + " --out ";
+  const testing::TemporaryDirectory scratch;
+  int index = 0;
+  for (const std::string& command : {track, eval, std::string("generate --preset mini --out ")}) {
+    // 0 KB: the disk is full from the start (the writability probe fails before any work);
+    // 1 KB: it fills up on the way (the tiny outputs are a few KB).
+    for (const int kilobytes : {0, 1}) {
+      const fs::path out = directory.path() / ("full_" + std::to_string(index++));
+      const testing::CommandOutput run = RunWithFullDisk(command + Quote(out), scratch.path(), kilobytes);
+      INFO(command << " with " << kilobytes << " KB: " << run.err);
+      CHECK(run.exit_code == 2);
+      // The last line is the error, naming the file that could not be written.
+      const std::string trimmed = run.err.substr(0, run.err.find_last_not_of('\n') + 1);
+      const std::string last = trimmed.substr(trimmed.find_last_of('\n') + 1);
+      CHECK_THAT(last, Catch::StartsWith("rrbench: " + out.string()) &&
+                           (Catch::Contains(kilobytes == 0 ? "a folder that can be written (read-only or full?)"
+                                                           : "cannot write the file (disk full?)")));
+      for (const auto& entry : fs::recursive_directory_iterator(out)) {
+        INFO(entry.path());
+        CHECK(entry.path().filename().string().find(".tmp.") == std::string::npos);
+      }
+      if (command != "generate --preset mini --out ") CheckCompleteOrAbsent(out, 6);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rrbench

@@ -202,6 +202,16 @@ TEST_CASE("ReadModelsInfo names the file and key path of what is wrong", "[bop_m
   CHECK_THROWS_AS(ReadModelsInfo(dir.path()), InputError);
 }
 
+// Issue 16 (docs/fuzzing.md): models_info.json was parsed with nlohmann directly, without
+// ReadJsonFile's nesting limit; it is now read through ReadJsonFile.
+TEST_CASE("ReadModelsInfo refuses a file nested deeper than any BOP file", "[bop_models]") {
+  TemporaryDirectory dir;
+  WriteText(dir / "models_info.json",
+            "{\"1\": {\"diameter\": " + std::string(300, '[') + std::string(300, ']') + "}}");
+  CHECK_THROWS_WITH(ReadModelsInfo(dir.path()),
+                    Catch::Contains("models_info.json: expected JSON nested at most 256 levels deep"));
+}
+
 TEST_CASE("ReadModelsInfo accepts rotations rounded within the file tolerance", "[bop_models]") {
   TemporaryDirectory dir;
   // T-LESS style: 120 degrees about z written with 6 significant digits.

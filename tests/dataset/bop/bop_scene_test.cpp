@@ -265,6 +265,18 @@ TEST_CASE("A broken scene folder gets an error naming the file and the field", "
     const std::string message = ErrorOf([&] { ReadBopScene(scene_dir); });
     CHECK_THAT(message, Catch::Contains("scene_gt.json") && Catch::Contains("zero"));
   }
+  // Issue 16: std::stoi took " 0" and "+0" as image 0 (and "0 " failed only for its tail).
+  SECTION("an image id with a sign or a space") {
+    for (const std::string key : {" 0", "+0", "0 ", "-0", ""}) {
+      nlohmann::json gt = nlohmann::json::parse(gt_text);
+      gt[key] = gt["0"];
+      gt.erase("0");
+      Overwrite(scene_dir / "scene_gt.json", gt.dump());
+      const std::string message = ErrorOf([&] { ReadBopScene(scene_dir); });
+      CHECK_THAT(message, Catch::Contains("scene_gt.json: " + (key.empty() ? "" : key + ": ") +
+                                          "expected a non-negative integer image id as key"));
+    }
+  }
   SECTION("scene_gt_info.json with the wrong number of entries") {
     nlohmann::json info = nlohmann::json::parse(std::ifstream(scene_dir / "scene_gt_info.json"));
     info["0"].erase(0);

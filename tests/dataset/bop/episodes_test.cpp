@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dataset/bop/benchmark_info.h"
+#include "dataset/core/atomic_file.h"
 #include "dataset/core/input_error.h"
 #include "support/temporary_directory.h"
 
@@ -106,6 +107,27 @@ TEST_CASE("benchmark.json round trips and keeps unknown fields", "[benchmark_inf
   CHECK(back.families[0].extra == family.extra);
   CHECK(back.objects.at(9).name == "quad1");
   CHECK(back.extra == info.extra);
+}
+
+// Issue 16 (docs/fuzzing.md): the object-id keys were read with std::stoi, which took " 1" and
+// "+1" as object 1.
+TEST_CASE("benchmark.json object ids are decimal digits only", "[benchmark_info]") {
+  testing::TemporaryDirectory temporary;
+  BenchmarkInfo info;
+  info.preset = "mini";
+  info.objects[1] = {"quad1", "drone"};
+  WriteBenchmarkInfo(info, temporary.path());
+  const fs::path file = temporary.path() / "benchmark.json";
+  const nlohmann::json written = nlohmann::json::parse(ReadFileToString(file));
+  for (const std::string key : {" 1", "+1", "1x", "0", "99999999999"}) {
+    INFO('"' << key << '"');
+    nlohmann::json document = written;
+    document["objects"][key] = document["objects"]["1"];
+    document["objects"].erase("1");
+    WriteFileAtomically(file, document.dump());
+    CHECK_THROWS_WITH(ReadBenchmarkInfo(temporary.path()),
+                      Catch::Contains("benchmark.json") && Catch::Contains("expected a positive integer obj_id as key"));
+  }
 }
 
 }  // namespace

@@ -152,5 +152,22 @@ TEST_CASE("A JSONL line with a number out of range is an InputError (found by fu
   CHECK_THROWS_AS(ReadJsonFile(temporary.path() / "crash.json"), InputError);
 }
 
+// Issue 16 (docs/fuzzing.md): JSONL lines were parsed without ReadJsonFile's nesting limit; a line
+// whose `signals` nest two million deep (4 MB) parsed, then overflowed the stack when the reader
+// copied them into the result. Every line now goes through ParseJson, as every JSON file does.
+TEST_CASE("A JSONL line nested deeper than any rrbench file is refused before it is parsed", "[results][fuzz]") {
+  const testing::TemporaryDirectory temporary;
+  const fs::path path = temporary.path() / "deep.jsonl";
+  const std::string head = R"({"scene_id": 1, "im_id": 0, "obj_id": 1, "score": 1, "signals": {"x": )";
+  auto nested = [](int depth) { return std::string(depth, '[') + std::string(depth, ']'); };
+  std::ofstream(path) << head << "1}}\n" << head << nested(254) << "}}\n";  // 256 levels in all
+  const std::vector<FrameResult> read = ReadResultsJsonl(path);
+  REQUIRE(read.size() == 2);
+  CHECK(read[1].signals.at("x").is_array());
+  std::ofstream(path, std::ios::trunc) << head << "1}}\n" << head << nested(2000000) << "}}\n";
+  CHECK_THROWS_WITH(ReadResultsJsonl(path),
+                    Catch::Contains("deep.jsonl: line 2: expected JSON nested at most 256 levels deep"));
+}
+
 }  // namespace
 }  // namespace rrbench

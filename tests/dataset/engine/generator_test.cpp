@@ -167,6 +167,24 @@ TEST_CASE("An interrupted run, resumed, equals an uninterrupted one", "[generato
   CHECK(GenerateScene(changed, pieces.path()).frames_rendered == 5);
 }
 
+// Issue 16 (docs/fuzzing.md): frame records were parsed with nlohmann directly, without
+// ReadJsonFile's nesting limit. A record nested deeper than any rrbench file is a damaged record
+// now: its frame is rendered again, as for any record that does not read.
+TEST_CASE("A frame record nested deeper than any rrbench file is rendered again", "[generator]") {
+  testing::TemporaryDirectory whole, resumed;
+  const SceneDescription description = SmallScene(2);
+  GenerateScene(description, whole.path());
+  GenerateScene(description, resumed.path());
+  const fs::path record = resumed.path() / ".rrbench_frames" / "000002.json";
+  nlohmann::json json = nlohmann::json::parse(ReadFileToString(record));
+  json["x"] = nlohmann::json::parse(std::string(300, '[') + std::string(300, ']'));
+  WriteFileAtomically(record, json.dump());
+  const GeneratorReport report = GenerateScene(description, resumed.path());
+  CHECK(report.frames_skipped == 1);
+  CHECK(report.frames_rendered == 1);
+  CHECK(FolderBytes(resumed.path()) == FolderBytes(whole.path()));
+}
+
 TEST_CASE("The written scene reads back with its ground truth", "[generator]") {
   testing::TemporaryDirectory folder;
   SceneDescription description = SmallScene(3);

@@ -110,5 +110,32 @@ TEST_CASE("A preset asking for more videos than scene ids exist is refused", "[s
   CHECK(read(R"([{"script": "dingo.json", "videos": 3}, {"script": "drone.json", "videos": 2}])").families.at(1).videos.size() == 2);
 }
 
+// Issue 16 (docs/fuzzing.md): "frames": 2147483647 was accepted and the generator then allocated
+// per frame; the readers now stop at 100000 frames per video, naming the field.
+TEST_CASE("A script or preset asking for more frames per video than a generator run needs is refused", "[scenario_script]") {
+  for (const char* family : {"franka", "dingo"}) {
+    const std::string head = std::string(R"({"family": ")") + family + R"(", ")" + family + R"(": {"frames": )";
+    CHECK_THAT(ErrorOf(head + "2147483647}}"),
+               Catch::Contains(std::string(family) + ".frames") && Catch::Contains("2 to 100000 frames"));
+    CHECK_THAT(ErrorOf(head + "100001}}"), Catch::Contains("2 to 100000 frames"));
+    CHECK_THAT(ErrorOf(head + "1}}"), Catch::Contains("2 to 100000 frames"));
+    CHECK(ErrorOf(head + "100000}}").empty());
+  }
+  CHECK_THAT(ErrorOf(R"({"family": "drone", "drone": {"frames": [800, 2147483647]}})"),
+             Catch::Contains("drone.frames[1]") && Catch::Contains("2 to 100000 frames"));
+  CHECK(ErrorOf(R"({"family": "drone", "drone": {"frames": [2, 100000]}})").empty());
+
+  testing::TemporaryDirectory temporary;
+  std::ofstream(temporary / "dingo.json") << R"({"family": "dingo"})";
+  auto read = [&](const std::string& videos) {
+    std::ofstream(temporary / "preset.json", std::ios::trunc)
+        << R"({"preset": "p", "seed": 1, "families": [{"script": "dingo.json", "videos": )" << videos << "}]}";
+    return ReadPreset(temporary / "preset.json");
+  };
+  CHECK_THROWS_WITH(read(R"([{"frames": 30}, {"frames": 2147483647}])"),
+                    Catch::Contains("families[0].videos[1].frames") && Catch::Contains("2 to 100000 frames"));
+  CHECK(read(R"([{"frames": 100000}])").families.at(0).videos.at(0).frames == 100000);
+}
+
 }  // namespace
 }  // namespace rrbench
