@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """MuJoCo .msh (int32 nv, nn, nt, nf; float32 v[3nv], n[3nn], t[2nt]; int32 f[3nf]) -> OBJ + MTL.
-Usage: msh_to_obj.py IN.msh TEXTURE.png OUT.obj"""
+Usage: msh_to_obj.py IN.msh TEXTURE.png OUT.obj
+MuJoCo counts a texture coordinate's v from the image's top, OBJ (and rrbench's renderer) from
+its bottom: v is written as 1 - v. FLIP_V=0 writes v as stored (docs/results.md, real meshes)."""
 import os, struct, sys
 src, texture, out = sys.argv[1:4]
 b = open(src, 'rb').read()
@@ -17,7 +19,7 @@ with open(os.path.join(os.path.dirname(out), base + '.mtl'), 'w') as m:
 with open(out, 'w') as w:
     w.write('mtllib %s.mtl\nusemtl material_0\n' % base)
     for i in range(nv): w.write('v %.6f %.6f %.6f\n' % v[3 * i:3 * i + 3])
-    flip = os.environ.get('FLIP_V') == '1'
+    flip = os.environ.get('FLIP_V', '1') != '0'
     for i in range(nt): w.write('vt %.6f %.6f\n' % (t[2 * i], 1 - t[2 * i + 1] if flip else t[2 * i + 1]))
     for i in range(nf):
         a, bb, c = (x + 1 for x in f[3 * i:3 * i + 3])
