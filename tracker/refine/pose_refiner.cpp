@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <opencv2/imgproc.hpp>
 #include <cmath>
 
@@ -164,16 +165,32 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
     double best_distance = window * window;
     Eigen::Vector3d best;
     bool found = false;
-    for (int dy = -steps; dy <= steps; ++dy) {
-      for (int dx = -steps; dx <= steps; ++dx) {
-        const int x = RoundToPixel(cx + dx * stride_px), y = RoundToPixel(cy + dy * stride_px);
-        if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
-        const double z = depth.at<float>(y, x);
+    // The window's columns and rows inside the image, in scan order (ties go to the first).
+    std::array<int, 15> columns, rows;
+    int column_count = 0, row_count = 0;
+    for (int d = -steps; d <= steps; ++d) {
+      const int x = RoundToPixel(cx + d * stride_px), y = RoundToPixel(cy + d * stride_px);
+      if (x >= 0 && x < depth.cols) columns[column_count++] = x;
+      if (y >= 0 && y < depth.rows) rows[row_count++] = y;
+    }
+    for (int r = 0; r < row_count; ++r) {
+      const int y = rows[r];
+      const float* depth_row = depth.ptr<float>(y);
+      for (int c = 0; c < column_count; ++c) {
+        const int x = columns[c];
+        const double z = depth_row[x];
         if (z <= 0.0) continue;
-        const double ox = (x - k.cx) * z / k.fx - point_in_cam.x();
-        const double oy = (y - k.cy) * z / k.fy - point_in_cam.y();
+        // Squared distance, its terms tested as they come: a sum of non-negative terms rounds to
+        // no less than any of them, so a sample is skipped only when the whole sum could not win
+        // (the chosen point is the same; most samples are background at another range).
         const double oz = z - point_in_cam.z();
-        const double distance = ox * ox + oy * oy + oz * oz;
+        const double oz2 = oz * oz;
+        if (oz2 >= best_distance) continue;
+        const double ox = (x - k.cx) * z / k.fx - point_in_cam.x();
+        const double oxz2 = ox * ox + oz2;
+        if (oxz2 >= best_distance) continue;
+        const double oy = (y - k.cy) * z / k.fy - point_in_cam.y();
+        const double distance = ox * ox + oy * oy + oz2;
         if (distance < best_distance) {
           best_distance = distance;
           best = k.BackProject(Eigen::Vector2d(x, y), z);
