@@ -47,13 +47,19 @@ int CheckCompleteOrAbsent(const fs::path& out, int expected_rows) {
   return files;
 }
 
+// Writes the tiny benchmark (6 frames) to `folder`/bench and a small pose-only config beside
+// it; returns the track command line up to its --out.
+std::string WriteTinyTrackSetup(const fs::path& folder) {
+  testing::WriteTinyBenchmark(folder / "bench");
+  const fs::path config = folder / "config.json";
+  WriteJsonFile({{"type", "poseonly"}, {"viewpoint_model", {{"n_divides", 2}, {"image_size", 96}}}}, config);
+  return "track --bench " + Quote(folder / "bench") + " --tracker poseonly --config " + Quote(config) + " --out ";
+}
+
 TEST_CASE("track and eval killed at any moment leave complete outputs or none", "[track_command][interrupted]") {
   testing::TemporaryDirectory directory;
   const fs::path bench = directory.path() / "bench";
-  testing::WriteTinyBenchmark(bench);
-  const fs::path config = directory.path() / "config.json";
-  WriteJsonFile({{"type", "poseonly"}, {"viewpoint_model", {{"n_divides", 2}, {"image_size", 96}}}}, config);
-  const std::string track = "track --bench " + Quote(bench) + " --tracker poseonly --config " + Quote(config) + " --out ";
+  const std::string track = WriteTinyTrackSetup(directory.path());
   int outcomes_with_results = 0;
   for (const double seconds : {0.05, 0.2, 0.5, 1.0, 2.0}) {
     const fs::path out = directory.path() / ("track_" + std::to_string(seconds));
@@ -122,10 +128,7 @@ testing::CommandOutput RunWithFullDisk(const std::string& arguments, const fs::p
 TEST_CASE("A full disk gives one line and exit 2, and leaves no half-written file", "[track_command][interrupted]") {
   testing::TemporaryDirectory directory;
   const fs::path bench = directory.path() / "bench";
-  testing::WriteTinyBenchmark(bench);
-  const fs::path config = directory.path() / "config.json";
-  WriteJsonFile({{"type", "poseonly"}, {"viewpoint_model", {{"n_divides", 2}, {"image_size", 96}}}}, config);
-  const std::string track = "track --bench " + Quote(bench) + " --tracker poseonly --config " + Quote(config) + " --out ";
+  const std::string track = WriteTinyTrackSetup(directory.path());
   const fs::path whole = directory.path() / "whole";
   REQUIRE(RunRrbench(track + Quote(whole)).exit_code == 0);
   const std::string eval = "eval --bench " + Quote(bench) + " --results " + Quote(whole / "results.jsonl") + " --out ";
