@@ -41,6 +41,9 @@ double OcclusionMargin(const PoseRefinerOptions& options, double z) {
   return std::max(options.occlusion_threshold, 3.0 * SensorDepthSigma(options, z));
 }
 
+/// Samples each side of a projection in the depth term's closest-point window (15 x 15 at most).
+constexpr int kMaxDepthSteps = 7;
+
 int RoundToPixel(double coordinate) { return static_cast<int>(std::floor(coordinate + 0.5)); }
 
 float ObservedDepth(const cv::Mat& depth, int x, int y) {
@@ -160,13 +163,13 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
     const double sensor_sigma = SensorDepthSigma(options, point_in_cam.z());
     const double window = std::max(options.depth_windows[level], 2.0 * sensor_sigma);
     const double radius_px = window * k.fx / point_in_cam.z();
-    const int steps = std::clamp(static_cast<int>(window / options.depth_stride), 0, 7);
+    const int steps = std::clamp(static_cast<int>(window / options.depth_stride), 0, kMaxDepthSteps);
     const double stride_px = steps > 0 ? std::max(1.0, radius_px / steps) : 1.0;
     double best_distance = window * window;
     Eigen::Vector3d best;
     bool found = false;
     // The window's columns and rows inside the image, in scan order (ties go to the first).
-    std::array<int, 15> columns, rows;
+    std::array<int, 2 * kMaxDepthSteps + 1> columns, rows;
     int column_count = 0, row_count = 0;
     for (int d = -steps; d <= steps; ++d) {
       const int x = RoundToPixel(cx + d * stride_px), y = RoundToPixel(cy + d * stride_px);
