@@ -5,6 +5,7 @@
 #include <array>
 #include <opencv2/imgproc.hpp>
 #include <cmath>
+#include <limits>
 
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
@@ -139,13 +140,16 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
   return offset_sum;
 }
 
-/// Depth correspondences of the view's surface points at `pose` on pyramid `level`: the closest
-/// observed point in a window around each projection, appended to `points`. Returns how many
+/// Depth correspondences of the view's surface points at `pose` on pyramid `level`, appended to
+/// `points`: per projection, the window's observed point closest in 3D, or with `projective`
+/// the one nearest in the image among those within the Tukey cut-off in depth. Returns how many
 /// surface points face the camera inside the image (the inlier fraction's denominator).
 int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const ModelView& view, int level,
-                             const PoseRefinerOptions& options, std::vector<DepthCorrespondence>* points) {
+                             bool projective, const PoseRefinerOptions& options,
+                             std::vector<DepthCorrespondence>* points) {
   const Intrinsics& k = frame.intrinsics;
   const cv::Mat& depth = frame.depth;
+  const double level_sigma = options.depth_sigmas[level];
   int points_in_view = 0;
   for (size_t i = 0; i < view.surface_points.size(); ++i) {
     const Eigen::Vector3d point_in_cam = pose * view.surface_points[i];
@@ -175,6 +179,32 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
       const int x = RoundToPixel(cx + d * stride_px), y = RoundToPixel(cy + d * stride_px);
       if (x >= 0 && x < depth.cols) columns[column_count++] = x;
       if (y >= 0 && y < depth.rows) rows[row_count++] = y;
+    }
+    if (projective) {
+      const double band = options.tukey_factor * std::hypot(level_sigma, sensor_sigma);
+      double best_image_distance = std::numeric_limits<double>::infinity();
+      int best_x = -1, best_y = -1;
+      for (int r = 0; r < row_count; ++r) {
+        const int y = rows[r];
+        const float* depth_row = depth.ptr<float>(y);
+        const double dy = y - pixel.y();
+        for (int c = 0; c < column_count; ++c) {
+          const int x = columns[c];
+          const double z = depth_row[x];
+          if (z <= 0.0 || std::abs(z - point_in_cam.z()) >= band) continue;
+          const double dx = x - pixel.x();
+          const double image_distance = dx * dx + dy * dy;
+          if (image_distance < best_image_distance) {
+            best_image_distance = image_distance;
+            best_x = x;
+            best_y = y;
+          }
+        }
+      }
+      if (best_x < 0) continue;
+      const Eigen::Vector3d observed = k.BackProject(Eigen::Vector2d(best_x, best_y), depth.at<float>(best_y, best_x));
+      points->push_back({view.surface_points[i], view.surface_normals[i], observed, sensor_sigma});
+      continue;
     }
     for (int r = 0; r < row_count; ++r) {
       const int y = rows[r];
@@ -324,6 +354,10 @@ void PoseRefinerOptions::Check(const std::string& source) const {
   if (!(tukey_factor > 0.0)) throw InputError(source, "tukey_factor", "expected > 0");
   if (!(occlusion_threshold > 0.0)) throw InputError(source, "occlusion_threshold", "expected > 0");
   if (!(depth_noise_quadratic >= 0.0)) throw InputError(source, "depth_noise_quadratic", "expected >= 0 per metre");
+  if (projective_depth_levels < 0 || projective_depth_levels > static_cast<int>(levels)) {
+    throw InputError(source, "projective_depth_levels",
+                     "expected an integer in [0, " + std::to_string(levels) + "] (the number of levels)");
+  }
   if (update_iterations < 1) throw InputError(source, "update_iterations", "expected >= 1");
   if (max_final_iterations < 0) throw InputError(source, "max_final_iterations", "expected >= 0");
   if (!(tikhonov_rotation >= 0.0) || !(tikhonov_translation >= 0.0)) {
@@ -354,6 +388,7 @@ nlohmann::json PoseRefinerOptions::ToJson() const {
           {"tukey_factor", tukey_factor},
           {"occlusion_threshold", occlusion_threshold},
           {"depth_noise_quadratic", depth_noise_quadratic},
+          {"projective_depth_levels", projective_depth_levels},
           {"update_iterations", update_iterations},
           {"max_final_iterations", max_final_iterations},
           {"tikhonov_rotation", tikhonov_rotation},
@@ -387,6 +422,7 @@ PoseRefinerOptions PoseRefinerOptions::FromJson(const nlohmann::json& json,
   reader.Read("tukey_factor", options.tukey_factor);
   reader.Read("occlusion_threshold", options.occlusion_threshold);
   reader.Read("depth_noise_quadratic", options.depth_noise_quadratic);
+  reader.Read("projective_depth_levels", options.projective_depth_levels);
   reader.Read("update_iterations", options.update_iterations);
   reader.Read("max_final_iterations", options.max_final_iterations);
   reader.Read("tikhonov_rotation", options.tikhonov_rotation);
@@ -503,7 +539,8 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     start = TimingClock::now();
     points.clear();
     int points_in_view = 0;
-    if (use_depth) points_in_view = FindDepthCorrespondences(frame, pose, view, level, options_, &points);
+    if (use_depth) points_in_view = FindDepthCorrespondences(
+        frame, pose, view, level, level >= levels - options_.projective_depth_levels, options_, &points);
     result.stage_ms["correspondence_depth"] += MillisecondsSince(start);
 
     if (lines.empty() && points.empty()) {

@@ -50,6 +50,13 @@ struct PoseRefinerOptions {
   /// at least 3 and 2 of them. 0: the fixed per-level values only. Chosen on the dev preset
   /// among 0, 0.002 and 0.004 (docs/tracker.md, "Depth noise at range").
   double depth_noise_quadratic = 0.002;
+  /// How many of the finest levels associate each model point with the window's sample nearest
+  /// to its projection in the image among those within the Tukey cut-off in depth (projective
+  /// association), instead of the sample closest in 3D. Closest-point association picks, out of
+  /// noisy depth, the sample that agrees with the current pose, so it barely pulls a pose that
+  /// is off along the viewing ray by less than the noise spread; the projective sample does.
+  /// 0: closest point on every level.
+  int projective_depth_levels = 0;
 
   // Optimiser.
   int update_iterations = 2;  ///< Newton steps per correspondence iteration

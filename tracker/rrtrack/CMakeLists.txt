@@ -1,4 +1,5 @@
 # RRTrack and its own parts. Uses tracker/core, tracker/refine, tracker/detect, dataset/core,
 # dataset/render.
 rrbench_add_room(tracker/rrtrack
-  ROOMS tracker/core tracker/refine tracker/detect dataset/core dataset/render)
+  ROOMS tracker/core tracker/refine tracker/detect dataset/core dataset/render
+  PRIVATE opencv_video)

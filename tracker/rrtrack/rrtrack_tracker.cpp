@@ -81,6 +81,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   template_bank.Check(source + ": template_bank");
   detector.Check(source + ": detector");
   depth_proposals.Check(source + ": depth_proposals");
+  flow.Check(source + ": flow");
   if (ungated_write_interval < 1) throw InputError(source, "ungated_write_interval", "expected >= 1");
   if (!(statistics_rate > 0.0 && statistics_rate <= 1.0)) {
     throw InputError(source, "statistics_rate", "expected a number in (0, 1]");
@@ -103,6 +104,7 @@ void RRTrackOptions::Check(const std::string& source) const {
   if (!(lost_below_score >= 0.0 && lost_below_score < 1.0)) {
     throw InputError(source, "lost_below_score", "expected a number in [0, 1) (0: no bound)");
   }
+  if (loss_confirm_frames < 1) throw InputError(source, "loss_confirm_frames", "expected >= 1");
   if (stagnation_window < 1) throw InputError(source, "stagnation_window", "expected >= 1");
   if (!(stagnation_rotation_deg > 0.0)) throw InputError(source, "stagnation_rotation_deg", "expected > 0");
   if (!(stagnation_translation_diameters > 0.0)) {
@@ -139,6 +141,10 @@ void RRTrackOptions::Check(const std::string& source) const {
     throw InputError(source, "strong_depth_inliers", "expected a number in [0, 1]");
   }
   if (confirm_frames < 1) throw InputError(source, "confirm_frames", "expected >= 1");
+  if (!(weak_accept_min_score >= 0.0 && weak_accept_min_score < 1.0)) {
+    throw InputError(source, "weak_accept_min_score", "expected a number in [0, 1) (0: off)");
+  }
+  if (weak_confirm_frames < 2) throw InputError(source, "weak_confirm_frames", "expected >= 2");
   if (!(confirm_translation_diameters > 0.0)) {
     throw InputError(source, "confirm_translation_diameters", "expected > 0");
   }
@@ -156,6 +162,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"template_bank", template_bank.ToJson()},
           {"detector", detector.ToJson()},
           {"depth_proposals", depth_proposals.ToJson()},
+          {"flow", flow.ToJson()},
           {"use_recovery", use_recovery},
           {"use_memory_gates", use_memory_gates},
           {"ungated_write_interval", ungated_write_interval},
@@ -178,11 +185,13 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"snap_min_area_px", snap_min_area_px},
           {"lost_min_area_px", lost_min_area_px},
           {"lost_below_score", lost_below_score},
+          {"loss_confirm_frames", loss_confirm_frames},
           {"stagnation_window", stagnation_window},
           {"stagnation_rotation_deg", stagnation_rotation_deg},
           {"stagnation_translation_diameters", stagnation_translation_diameters},
           {"velocity_gain", velocity_gain},
           {"min_search_margin_px", min_search_margin_px},
+          {"use_flow_prior", use_flow_prior},
           {"retrieval_k", retrieval_k},
           {"recovery_masks", recovery_masks},
           {"search_candidates", search_candidates},
@@ -205,6 +214,8 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"strong_margin", strong_margin},
           {"strong_depth_inliers", strong_depth_inliers},
           {"confirm_frames", confirm_frames},
+          {"weak_accept_min_score", weak_accept_min_score},
+          {"weak_confirm_frames", weak_confirm_frames},
           {"confirm_translation_diameters", confirm_translation_diameters},
           {"confirm_rotation_deg", confirm_rotation_deg},
           {"bank_write_interval", bank_write_interval},
@@ -236,6 +247,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   if (reader.Has("depth_proposals")) {
     options.depth_proposals = DepthProposalOptions::FromJson(part("depth_proposals"), where("depth_proposals"));
   }
+  if (reader.Has("flow")) options.flow = MaskFlowOptions::FromJson(part("flow"), where("flow"));
   auto rule = [&](const char* key, ThresholdRule& value) {
     if (reader.Has(key)) value = ThresholdRule::FromJson(part(key), where(key), value);
   };
@@ -261,11 +273,13 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("snap_min_area_px", options.snap_min_area_px);
   reader.Read("lost_min_area_px", options.lost_min_area_px);
   reader.Read("lost_below_score", options.lost_below_score);
+  reader.Read("loss_confirm_frames", options.loss_confirm_frames);
   reader.Read("stagnation_window", options.stagnation_window);
   reader.Read("stagnation_rotation_deg", options.stagnation_rotation_deg);
   reader.Read("stagnation_translation_diameters", options.stagnation_translation_diameters);
   reader.Read("velocity_gain", options.velocity_gain);
   reader.Read("min_search_margin_px", options.min_search_margin_px);
+  reader.Read("use_flow_prior", options.use_flow_prior);
   reader.Read("retrieval_k", options.retrieval_k);
   reader.Read("recovery_masks", options.recovery_masks);
   reader.Read("search_candidates", options.search_candidates);
@@ -288,6 +302,8 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("strong_margin", options.strong_margin);
   reader.Read("strong_depth_inliers", options.strong_depth_inliers);
   reader.Read("confirm_frames", options.confirm_frames);
+  reader.Read("weak_accept_min_score", options.weak_accept_min_score);
+  reader.Read("weak_confirm_frames", options.weak_confirm_frames);
   reader.Read("confirm_translation_diameters", options.confirm_translation_diameters);
   reader.Read("confirm_rotation_deg", options.confirm_rotation_deg);
   reader.Read("bank_write_interval", options.bank_write_interval);
@@ -313,7 +329,8 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
       support_(options.statistics_rate, options.statistics_warmup),
       entropy_(options.statistics_rate, options.statistics_warmup),
       offline_similarity_(options.statistics_rate, options.statistics_warmup),
-      online_similarity_(options.statistics_rate, options.statistics_warmup) {
+      online_similarity_(options.statistics_rate, options.statistics_warmup),
+      flow_(options.flow) {
   options_.Check();
   // Bad input, not a broken precondition: a foreign dataset can start an episode where nothing is
   // visible, and `rrbench track` should say so in one line (the segmenter would throw
@@ -341,6 +358,11 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
     AddDetectorView(init.frame, init.visible_mask, init.cam_from_obj, nullptr);
   }
   history_.push_back(init.cam_from_obj);
+  if (options_.use_flow_prior) {
+    cv::cvtColor(init.frame.rgb, previous_gray_, cv::COLOR_BGR2GRAY);
+    previous_silhouette_ = FullResolutionMask(mask_renderer_.Render(init.cam_from_obj, init.frame.intrinsics),
+                                              init.frame.rgb.size());
+  }
   reference_area_px_ = std::max(1, cv::countNonZero(init.visible_mask));
   reference_depth_ = init.cam_from_obj.translation.z();
 }
@@ -460,14 +482,44 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
 
 TrackResult RRTrackTracker::Track(const Frame& frame) {
   ++frame_index_;
-  if (lost_ && options_.use_recovery) return Recover(frame);
-  return TrackLocally(frame);
+  if (!options_.use_flow_prior) {
+    if (lost_ && options_.use_recovery) return Recover(frame);
+    return TrackLocally(frame);
+  }
+  const bool recovering = lost_ && options_.use_recovery;
+  silhouette_.release();
+  TrackResult result = recovering ? Recover(frame) : TrackLocally(frame);
+  cv::cvtColor(frame.rgb, previous_gray_, cv::COLOR_BGR2GRAY);
+  if (lost_ || (recovering && !result.cam_from_obj)) {
+    previous_silhouette_.release();
+  } else if (recovering) {  // accepted: the recovered pose's silhouette
+    previous_silhouette_ = FullResolutionMask(mask_renderer_.Render(*result.cam_from_obj, frame.intrinsics),
+                                              frame.rgb.size());
+  } else {
+    previous_silhouette_ = silhouette_;
+  }
+  return result;
 }
 
 TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   TrackResult result;
   const Rigid3d previous = history_.back();
-  const Rigid3d predicted = Predict();
+  Rigid3d predicted = Predict();
+  if (options_.use_flow_prior && !previous_silhouette_.empty() && previous.translation.z() > 0.0 &&
+      predicted.translation.z() > 0.0) {
+    const TimingClock::time_point flow_start = TimingClock::now();
+    cv::Mat gray;
+    cv::cvtColor(frame.rgb, gray, cv::COLOR_BGR2GRAY);
+    const Eigen::Vector2d previous_px = frame.intrinsics.Project(previous.translation);
+    const MaskMotion motion = flow_.Estimate(previous_gray_, gray, previous_silhouette_,
+                                             frame.intrinsics.Project(predicted.translation) - previous_px);
+    if (motion.valid) {
+      const Eigen::Vector2d origin_px = previous_px + motion.displacement_px;
+      predicted.translation = frame.intrinsics.BackProject(origin_px, predicted.translation.z());
+    }
+    Charge(result.module_ms, "flow", flow_start);
+    result.signals["flow_px"] = motion.valid ? motion.displacement_px.norm() : -1.0;
+  }
 
   // 2D: propagate the mask around the predicted silhouette.
   TimingClock::time_point start = TimingClock::now();
@@ -534,14 +586,21 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   }
 
   result.cam_from_obj = pose;
-  if (lost || stagnant) {
+  loss_verdicts_ = lost ? loss_verdicts_ + 1 : 0;
+  const bool loss_pending = lost && loss_verdicts_ < options_.loss_confirm_frames;
+  if ((lost && !loss_pending) || stagnant) {
+    loss_verdicts_ = 0;
     if (options_.use_recovery) {
       lost_ = true;
       result.state = TrackState::kLost;
       recovering_frames_ = 0;
       pending_.reset();
       pending_frames_ = 0;
+      weak_pending_.reset();
+      weak_frames_ = 0;
     }
+  } else if (loss_pending) {
+    // Not yet confirmed: the pose is reported, but nothing is learnt from this frame.
   } else {
     // A stable frame (no snap, no loss, P at least tau_track) feeds the statistics and,
     // through the gates, the memories.
@@ -568,6 +627,7 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   }
   history_.push_back(pose);
   while (static_cast<int>(history_.size()) > options_.stagnation_window + 1) history_.pop_front();
+  if (options_.use_flow_prior) silhouette_ = FullResolutionMask(best.render, frame.rgb.size());
   result.signals.update({{"P", p},
                          {"S", s},
                          {"H", observed.entropy},
@@ -575,6 +635,7 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
                          {"tau_track", tau_track},
                          {"snapped", snapped},
                          {"lost", lost},
+                         {"loss_pending", loss_pending},
                          {"implausible", implausible},
                          {"stagnant", stagnant},
                          {"converged", best.refined.converged},
@@ -1098,6 +1159,44 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     pending_.reset();
     pending_frames_ = 0;
   }
+  bool weak = false;
+  if (accepted < 0 && options_.weak_accept_min_score > 0.0) {
+    // The weak candidate that agrees with the last frame's (the best scored), else the best.
+    auto agrees_with = [&](const Rigid3d& pose, const Rigid3d& other) {
+      return (pose.translation - other.translation).norm() <= options_.confirm_translation_diameters * diameter_ &&
+             RotationAngle(pose.rotation, other.rotation) <= options_.confirm_rotation_deg * M_PI / 180.0;
+    };
+    int best = -1, best_agreeing = -1;
+    for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
+      const RecoveryAttempt::Tried& candidate = attempt.hypotheses[i];
+      if (candidate.diverged || candidate.evaluated.agreement.precision <= tau_track ||
+          candidate.evaluated.agreement.support <= rho_accept || candidate.rank.score < options_.weak_accept_min_score) {
+        continue;
+      }
+      const double score = candidate.rank.score;
+      if (best < 0 || score > attempt.hypotheses[best].rank.score) best = static_cast<int>(i);
+      if (weak_pending_ && agrees_with(candidate.evaluated.refined.cam_from_obj, *weak_pending_) &&
+          (best_agreeing < 0 || score > attempt.hypotheses[best_agreeing].rank.score)) {
+        best_agreeing = static_cast<int>(i);
+      }
+    }
+    const int chosen = best_agreeing >= 0 ? best_agreeing : best;
+    weak_frames_ = best_agreeing >= 0 ? weak_frames_ + 1 : (best >= 0 ? 1 : 0);
+    if (chosen >= 0) {
+      weak_pending_ = attempt.hypotheses[chosen].evaluated.refined.cam_from_obj;
+    } else {
+      weak_pending_.reset();
+    }
+    result.signals["weak_confirmations"] = weak_frames_;
+    if (weak_frames_ >= options_.weak_confirm_frames) {
+      accepted = chosen;
+      weak = true;
+    }
+  }
+  if (accepted >= 0) {
+    weak_pending_.reset();
+    weak_frames_ = 0;
+  }
   int top = -1;
   for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
     if (attempt.hypotheses[i].diverged) continue;
@@ -1107,6 +1206,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   result.state = attempt.ranked == 0 ? TrackState::kLost : TrackState::kRecovering;
   result.signals.update({{"candidate_masks", attempt.masks.size()}, {"hypotheses", attempt.ranked},
                          {"tau_track", tau_track}, {"rho_accept", rho_accept}, {"accepted", accepted >= 0}});
+  if (weak) result.signals["weak"] = true;
   const int reported = accepted >= 0 ? accepted : top;
   if (reported >= 0) {
     const RecoveryAttempt::Tried& tried = attempt.hypotheses[reported];

@@ -12,6 +12,7 @@
 #include "tracker/detect/linemod_detector.h"
 #include "tracker/rrtrack/adaptive_threshold.h"
 #include "tracker/rrtrack/color_depth_segmenter.h"
+#include "tracker/rrtrack/mask_flow.h"
 #include "tracker/refine/mask_renderer.h"
 #include "tracker/refine/pose_refiner.h"
 #include "tracker/refine/ranker.h"
@@ -35,6 +36,7 @@ struct RRTrackOptions {
   TemplateBankOptions template_bank;
   LineModDetectorOptions detector;
   DepthProposalOptions depth_proposals;
+  MaskFlowOptions flow;
 
   // Ablation switches (the paper's Table IV rows).
   bool use_recovery = true;             ///< false: loss is reported, refinement goes on
@@ -67,6 +69,11 @@ struct RRTrackOptions {
   /// the probability that the pose is within 0.1 d; not in the paper). 0: no bound. Chosen on
   /// the dev preset (docs/tracker.md, step 5 of local tracking).
   double lost_below_score = 0.1;
+  /// A loss verdict (P below its floor, a mask below a_lost, or the score below
+  /// lost_below_score) is declared only when it has held for this many consecutive tracking
+  /// frames (not in the paper: docs/tracker.md, step 5 of local tracking). The frames before
+  /// keep their pose and write no memory. 1: at once. Chosen on the dev preset.
+  int loss_confirm_frames = 2;
   int stagnation_window = 5;        ///< W_stag, frames
   double stagnation_rotation_deg = 2.0;        ///< theta_th
   double stagnation_translation_diameters = 0.03;  ///< d_th, in object diameters
@@ -74,6 +81,11 @@ struct RRTrackOptions {
   /// the previous pose, as the paper's refiner starts from).
   double velocity_gain = 1.0;
   double min_search_margin_px = 12.0;  ///< segmenter search window beyond the predicted crop
+  /// The 2D stream's motion prior (docs/tracker.md, "Flow prior"): the predicted pose is moved
+  /// across the viewing ray so that its projected origin follows the median dense flow
+  /// (MaskFlow) of the previous pose's silhouette; its depth and rotation stay the
+  /// constant-velocity prediction's. false: constant velocity only.
+  bool use_flow_prior = false;
 
   int retrieval_k = 5;              ///< K_ret per bank
   int recovery_masks = 2;           ///< candidate masks that get pose hypotheses
@@ -130,6 +142,14 @@ struct RRTrackOptions {
   double strong_margin = 0.1;
   double strong_depth_inliers = 0.8;
   int confirm_frames = 2;
+  /// Weak candidates confirmed by time (not in the paper: docs/tracker.md, "Confirmation"):
+  /// when no hypothesis passes acceptance, one with P and S above their thresholds and a score
+  /// of at least weak_accept_min_score (the depth-inlier bound waived) is accepted once
+  /// weak_confirm_frames consecutive frames give agreeing ones (within
+  /// confirm_translation_diameters and confirm_rotation_deg). weak_accept_min_score 0: off.
+  /// Chosen on the dev preset.
+  double weak_accept_min_score = 0.3;
+  int weak_confirm_frames = 2;
   double confirm_translation_diameters = 0.5;
   double confirm_rotation_deg = 30.0;
   int bank_write_interval = 10;     ///< frames between online anchors
@@ -254,9 +274,19 @@ class RRTrackTracker : public Tracker {
   };
   std::deque<Sighting> sightings_;
   int recovering_frames_ = 0;  ///< recovery frames since the loss (selects the strip)
+  int loss_verdicts_ = 0;      ///< consecutive tracking frames with a loss verdict
+  /// The weak candidate of the last recovering frame and the consecutive frames that agreed.
+  std::optional<Rigid3d> weak_pending_;
+  int weak_frames_ = 0;
   /// A detection recovery waiting for confirmation: its pose and the frames that agreed.
   std::optional<Rigid3d> pending_;
   int pending_frames_ = 0;
+  /// The flow prior's inputs: the previous frame in grey and the silhouette of the pose output
+  /// there (empty when it was not tracked).
+  MaskFlow flow_;
+  cv::Mat previous_gray_;
+  cv::Mat previous_silhouette_;
+  cv::Mat silhouette_;  ///< the silhouette of this frame's output pose, set by TrackLocally
 };
 
 }  // namespace rrbench

@@ -136,6 +136,26 @@ TEST_CASE("PoseRefiner converges on tof-sensor renders of every procedural asset
   }
 }
 
+// Projective depth association on the finest level (projective_depth_levels, off by default:
+// measured in the tracking loop on the dev drones only, docs/tracker.md) keeps the tof-sensor
+// precision on the box and the textured box; levels beyond the pyramid are refused.
+TEST_CASE("PoseRefiner with projective depth association on the finest level stays precise", "[pose_refiner]") {
+  SensorModel tof;
+  tof.kind = SensorModel::Kind::kTof;
+  PoseRefinerOptions projective;
+  projective.projective_depth_levels = 1;
+  const std::vector<TestAsset> assets = testing::ProceduralAssets();
+  for (const TestAsset& asset : {assets[0], assets[3]}) {
+    const TrialStats stats = RunTrials(asset, tof, 0.005, 2.0 * M_PI / 180.0, 12, projective);
+    INFO(asset.name << ": " << stats.successes << " of " << stats.trials << " within 5 mm and 2 deg");
+    CHECK(stats.successes >= 190);
+  }
+  CHECK_THROWS_WITH(PoseRefinerOptions::FromJson({{"projective_depth_levels", 4}}, "config.json"),
+                    Catch::Contains("projective_depth_levels"));
+  CHECK_THROWS_WITH(PoseRefinerOptions::FromJson({{"projective_depth_levels", -1}}, "config.json"),
+                    Catch::Contains("projective_depth_levels"));
+}
+
 // Footprint-adapted lines (region_scale_reference_px): the lines shrink with the object's image
 // diameter below the reference and not above it. On these clean synthetic scenes (one object on a
 // plain background) shorter lines buy no precision, so the trials at three times the distance

@@ -119,7 +119,9 @@ TEST_CASE("rrtrack reports the loss and recovers after the object comes back, po
   run("rrtrack", rr_lost, rr_recovered);
   INFO("rrtrack: lost or recovering in " << rr_lost << " of " << absent << " absent frames, recovered after "
                                          << rr_recovered << " frames");
-  CHECK(rr_lost == absent);
+  // The loss verdict is confirmed on the loss_confirm_frames-th absent frame.
+  const int confirm = RRTrackOptions().loss_confirm_frames;
+  CHECK(rr_lost == absent - (confirm - 1));
   CHECK(rr_recovered >= 0);
   CHECK(rr_recovered <= 3);
 
@@ -170,6 +172,40 @@ TEST_CASE("rrtrack's detector and depth proposals find the object where it reapp
   }
 }
 
+TEST_CASE("rrtrack accepts a weak recovery candidate only once weak_confirm_frames frames agree on it", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const int before = 8, absent = 4, after = 8;
+  const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0, Eigen::Vector3d(0.09, -0.04, 0.5));
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+  // No hypothesis reaches the acceptance score, so only the weak path can recover.
+  for (const double weak_score : {0.0, 0.01}) {
+    INFO("weak_accept_min_score " << weak_score);
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["accept_min_score"] = 0.999999;
+    config["weak_accept_min_score"] = weak_score;
+    config["weak_confirm_frames"] = 3;
+    const TrackerFactory factory(config, "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    int recovered_at = -1;
+    for (size_t i = 1; i < sequence.views.size() && recovered_at < 0; ++i) {
+      const TrackResult result = tracker->Track(sequence.views[i].frame);
+      if (result.state != TrackState::kRecovering || !result.signals.at("accepted").get<bool>()) continue;
+      recovered_at = static_cast<int>(i);
+      INFO("signals " << result.signals.dump());
+      CHECK(result.signals.value("weak", false));
+      CHECK(result.signals.at("weak_confirmations").get<int>() >= 3);
+      CHECK(result.cam_from_obj.has_value());
+    }
+    if (weak_score == 0.0) {
+      CHECK(recovered_at == -1);
+    } else {
+      // Three agreeing frames after the reappearance at the earliest.
+      CHECK(recovered_at >= before + 1 + absent + 2);
+    }
+  }
+}
+
 TEST_CASE("rrtrack declares a pose lost when the ranker scores it below lost_below_score", "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const Sequence sequence = VanishAndReappear(asset, 2, 0, 0);
@@ -180,6 +216,7 @@ TEST_CASE("rrtrack declares a pose lost when the ranker scores it below lost_bel
   for (const double bound : {0.0, 0.999999}) {
     nlohmann::json config = SmallConfig("rrtrack");
     config["lost_below_score"] = bound;
+    config["loss_confirm_frames"] = 1;  // at once (the next test: after several frames)
     const TrackerFactory factory(config, "test");
     std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
     const TrackResult result = tracker->Track(sequence.views[1].frame);
@@ -189,6 +226,32 @@ TEST_CASE("rrtrack declares a pose lost when the ranker scores it below lost_bel
   }
   CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"lost_below_score", 1.0}}, "config.json"),
                     Catch::Contains("lost_below_score"));
+}
+
+TEST_CASE("rrtrack declares a loss verdict only after loss_confirm_frames consecutive frames", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const Sequence sequence = VanishAndReappear(asset, 3, 0, 0);
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+  nlohmann::json config = SmallConfig("rrtrack");
+  config["lost_below_score"] = 0.999999;  // every frame gets the verdict
+  config["loss_confirm_frames"] = 3;
+  const TrackerFactory factory(config, "test");
+  std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+  for (int i = 1; i <= 3; ++i) {
+    const TrackResult result = tracker->Track(sequence.views[i].frame);
+    INFO("frame " << i << " signals " << result.signals.dump());
+    CHECK(result.cam_from_obj.has_value());
+    if (i < 3) {
+      CHECK(result.state != TrackState::kLost);
+      CHECK(result.signals.at("loss_pending").get<bool>());
+    } else {
+      CHECK(result.state == TrackState::kLost);
+      CHECK_FALSE(result.signals.at("loss_pending").get<bool>());
+    }
+  }
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"loss_confirm_frames", 0}}, "config.json"),
+                    Catch::Contains("loss_confirm_frames"));
 }
 
 TEST_CASE("rrtrack without recovery never leaves local tracking", "[rrtrack]") {
