@@ -145,6 +145,9 @@ void RRTrackOptions::Check(const std::string& source) const {
     throw InputError(source, "weak_accept_min_score", "expected a number in [0, 1) (0: off)");
   }
   if (weak_confirm_frames < 2) throw InputError(source, "weak_confirm_frames", "expected >= 2");
+  if (!(accept_min_identity >= 0.0 && accept_min_identity <= 1.0)) {
+    throw InputError(source, "accept_min_identity", "expected a number in [0, 1] (0: off)");
+  }
   if (!(confirm_translation_diameters > 0.0)) {
     throw InputError(source, "confirm_translation_diameters", "expected > 0");
   }
@@ -216,6 +219,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"confirm_frames", confirm_frames},
           {"weak_accept_min_score", weak_accept_min_score},
           {"weak_confirm_frames", weak_confirm_frames},
+          {"accept_min_identity", accept_min_identity},
           {"confirm_translation_diameters", confirm_translation_diameters},
           {"confirm_rotation_deg", confirm_rotation_deg},
           {"bank_write_interval", bank_write_interval},
@@ -304,6 +308,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("confirm_frames", options.confirm_frames);
   reader.Read("weak_accept_min_score", options.weak_accept_min_score);
   reader.Read("weak_confirm_frames", options.weak_confirm_frames);
+  reader.Read("accept_min_identity", options.accept_min_identity);
   reader.Read("confirm_translation_diameters", options.confirm_translation_diameters);
   reader.Read("confirm_rotation_deg", options.confirm_rotation_deg);
   reader.Read("bank_write_interval", options.bank_write_interval);
@@ -340,6 +345,7 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
                      "some visible pixels of the object in the episode's first image (its appearance is learnt there)");
   }
   refiner_.InitializeAppearance(init.frame, init.visible_mask);
+  identity_ = HueSaturationHistogram(init.frame.rgb, init.visible_mask);
   const Eigen::Vector3d view_in_obj = ViewDirectionInObj(init.cam_from_obj, center_in_obj_);
   segmenter_ = std::make_unique<ColorDepthSegmenter>(init.frame, init.visible_mask, view_in_obj,
                                                      diameter_, options.segmenter);
@@ -661,6 +667,7 @@ struct RRTrackTracker::RecoveryAttempt {
     const char* source = "";  ///< "local", "offline", "online" or "fallback"
     double similarity = -2.0;
     bool diverged = false;    ///< refinement ran off; not ranked, never accepted
+    double identity = 0.0;    ///< the identity cue (RRTrackOptions::accept_min_identity)
   };
   Segmentation local;
   std::vector<Segmentation> masks;  ///< the segmenter's whole-frame candidates
@@ -720,6 +727,13 @@ void RRTrackTracker::Consider(const Frame& frame, const Rigid3d& initial, const 
     tried.rank = ranker_.Score(frame, tried.evaluated.render, refiner_.histograms(), mask.mask);
     Charge(result.module_ms, "rank", start);
     ++attempt.ranked;
+    const TimingClock::time_point identity_start = TimingClock::now();
+    const cv::Rect crop = tried.evaluated.render.FullResolutionRoi() & cv::Rect(0, 0, frame.rgb.cols, frame.rgb.rows);
+    if (!crop.empty()) {
+      const cv::Mat silhouette = FullResolutionMask(tried.evaluated.render, frame.rgb.size());
+      tried.identity = identity_.Similarity(HueSaturationHistogram(frame.rgb(crop), silhouette(crop)));
+    }
+    Charge(result.module_ms, "identity", identity_start);
   }
   attempt.hypotheses.push_back(std::move(tried));
 }
@@ -837,7 +851,8 @@ int RRTrackTracker::Accept(const RecoveryAttempt& attempt, double tau_track, dou
     const RankScore& rank = candidate.rank;
     const bool depth_agrees = rank.compared_pixels == 0 || rank.depth_inliers >= options_.accept_min_depth_inliers;
     if (agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
-        rank.score >= options_.accept_min_score && (accepted < 0 || rank.score > attempt.hypotheses[accepted].rank.score)) {
+        rank.score >= options_.accept_min_score && candidate.identity >= options_.accept_min_identity &&
+        (accepted < 0 || rank.score > attempt.hypotheses[accepted].rank.score)) {
       accepted = static_cast<int>(i);
     }
   }
@@ -872,6 +887,7 @@ nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int a
                             {"accepted", i == accepted}};
     if (!tried.diverged) {
       entry["score"] = Rounded(tried.rank.score);
+      entry["identity"] = Rounded(tried.identity);
       entry["features"] = {{"depth_inliers", Rounded(tried.rank.depth_inliers)},
                            {"free_space", Rounded(tried.rank.free_space)},
                            {"silhouette", Rounded(tried.rank.silhouette)},
@@ -1170,7 +1186,8 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
     for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
       const RecoveryAttempt::Tried& candidate = attempt.hypotheses[i];
       if (candidate.diverged || candidate.evaluated.agreement.precision <= tau_track ||
-          candidate.evaluated.agreement.support <= rho_accept || candidate.rank.score < options_.weak_accept_min_score) {
+          candidate.evaluated.agreement.support <= rho_accept || candidate.rank.score < options_.weak_accept_min_score ||
+          candidate.identity < options_.accept_min_identity) {
         continue;
       }
       const double score = candidate.rank.score;

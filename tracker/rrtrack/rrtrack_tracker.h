@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tracker/detect/depth_proposals.h"
+#include "tracker/detect/hue_saturation_histogram.h"
 #include "tracker/detect/linemod_detector.h"
 #include "tracker/rrtrack/adaptive_threshold.h"
 #include "tracker/rrtrack/color_depth_segmenter.h"
@@ -150,6 +151,11 @@ struct RRTrackOptions {
   /// Chosen on the dev preset.
   double weak_accept_min_score = 0.3;
   int weak_confirm_frames = 2;
+  /// A recovery (normal or weak) also needs the identity cue at least this: the Bhattacharyya
+  /// similarity of the hue-saturation histogram under the hypothesis' silhouette to that of the
+  /// target in the first frame (not in the paper: docs/tracker.md, "Confirmation"). 0: off.
+  /// Chosen on the dev preset among 0, 0.6 and 0.7.
+  double accept_min_identity = 0.6;
   double confirm_translation_diameters = 0.5;
   double confirm_rotation_deg = 30.0;
   int bank_write_interval = 10;     ///< frames between online anchors
@@ -278,6 +284,8 @@ class RRTrackTracker : public Tracker {
   /// The weak candidate of the last recovering frame and the consecutive frames that agreed.
   std::optional<Rigid3d> weak_pending_;
   int weak_frames_ = 0;
+  /// The target's colours in the first frame (the identity cue's reference).
+  HueSaturationHistogram identity_;
   /// A detection recovery waiting for confirmation: its pose and the frames that agreed.
   std::optional<Rigid3d> pending_;
   int pending_frames_ = 0;

@@ -206,6 +206,36 @@ TEST_CASE("rrtrack accepts a weak recovery candidate only once weak_confirm_fram
   }
 }
 
+TEST_CASE("rrtrack's identity cue is high for the target's own colours and its bound gates recovery", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const int before = 8, absent = 4, after = 6;
+  const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0, Eigen::Vector3d(0.09, -0.04, 0.5));
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+  for (const double bound : {0.0, 1.0}) {
+    INFO("accept_min_identity " << bound);
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["accept_min_identity"] = bound;
+    const TrackerFactory factory(config, "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    double accepted_identity = -1.0;
+    for (size_t i = 1; i < sequence.views.size(); ++i) {
+      const TrackResult result = tracker->Track(sequence.views[i].frame);
+      if (!result.signals.contains("recovery")) continue;
+      for (const nlohmann::json& hypothesis : result.signals["recovery"]["hypotheses"]) {
+        if (hypothesis["accepted"]) accepted_identity = hypothesis["identity"].get<double>();
+      }
+    }
+    if (bound == 0.0) {
+      CHECK(accepted_identity >= 0.8);  // the same object under the same light
+    } else {
+      CHECK(accepted_identity == -1.0);  // nothing reaches a similarity of 1 after rendering
+    }
+  }
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"accept_min_identity", 1.5}}, "config.json"),
+                    Catch::Contains("accept_min_identity"));
+}
+
 TEST_CASE("rrtrack declares a pose lost when the ranker scores it below lost_below_score", "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const Sequence sequence = VanishAndReappear(asset, 2, 0, 0);
