@@ -183,6 +183,7 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
     if (projective) {
       const double band = options.tukey_factor * std::hypot(level_sigma, sensor_sigma);
       double best_image_distance = std::numeric_limits<double>::infinity();
+      double best_z = 0.0;
       int best_x = -1, best_y = -1;
       for (int r = 0; r < row_count; ++r) {
         const int y = rows[r];
@@ -198,12 +199,13 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
             best_image_distance = image_distance;
             best_x = x;
             best_y = y;
+            best_z = z;
           }
         }
       }
       if (best_x < 0) continue;
-      const Eigen::Vector3d observed = k.BackProject(Eigen::Vector2d(best_x, best_y), depth.at<float>(best_y, best_x));
-      points->push_back({view.surface_points[i], view.surface_normals[i], observed, sensor_sigma});
+      points->push_back({view.surface_points[i], view.surface_normals[i],
+                         k.BackProject(Eigen::Vector2d(best_x, best_y), best_z), sensor_sigma});
       continue;
     }
     for (int r = 0; r < row_count; ++r) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <utility>
 #include <vector>
 
 #include "dataset/core/input_error.h"
@@ -40,23 +41,39 @@ MaskAgreement Agreement(const Segmentation& observed, const MaskRender& render) 
   return agreement;
 }
 
-/// The frame-size CV_8U mask of a render (its grid upsampled onto its crop).
-cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size) {
-  cv::Mat full(size, CV_8U, cv::Scalar(0));
-  if (render.empty()) return full;
-  const cv::Rect crop = render.FullResolutionRoi() & cv::Rect(0, 0, size.width, size.height);
-  if (crop.empty()) return full;
+/// A render's grid upsampled onto the full-resolution rectangle `crop`, written into `out` (CV_8U,
+/// crop-sized, zero beforehand; a view into a larger image is fine).
+void UpsampleOnto(const MaskRender& render, const cv::Rect& crop, cv::Mat out) {
   for (int y = crop.y; y < crop.y + crop.height; ++y) {
     const int j = static_cast<int>(std::floor((y + 0.5) * render.scale)) - render.roi_scaled.y;
     if (j < 0 || j >= render.mask.rows) continue;
     const uchar* row = render.mask.ptr<uchar>(j);
-    uchar* out = full.ptr<uchar>(y);
+    uchar* destination = out.ptr<uchar>(y - crop.y);
     for (int x = crop.x; x < crop.x + crop.width; ++x) {
       const int i = static_cast<int>(std::floor((x + 0.5) * render.scale)) - render.roi_scaled.x;
-      if (i >= 0 && i < render.mask.cols) out[x] = row[i];
+      if (i >= 0 && i < render.mask.cols) destination[x - crop.x] = row[i];
     }
   }
+}
+
+/// The part of the frame of `size` a render covers (empty for an empty render).
+cv::Rect RenderCrop(const MaskRender& render, const cv::Size& size) {
+  if (render.empty()) return {};
+  return render.FullResolutionRoi() & cv::Rect(0, 0, size.width, size.height);
+}
+
+/// The frame-size CV_8U mask of a render (its grid upsampled onto its crop).
+cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size) {
+  cv::Mat full(size, CV_8U, cv::Scalar(0));
+  const cv::Rect crop = RenderCrop(render, size);
+  if (!crop.empty()) UpsampleOnto(render, crop, full(crop));
   return full;
+}
+
+/// Whether two poses agree within the recovery confirmation's bounds.
+bool PosesAgree(const Rigid3d& a, const Rigid3d& b, const RRTrackOptions& options, double diameter) {
+  return (a.translation - b.translation).norm() <= options.confirm_translation_diameters * diameter &&
+         RotationAngle(a.rotation, b.rotation) <= options.confirm_rotation_deg * M_PI / 180.0;
 }
 
 void CheckRule(const ThresholdRule& rule, const std::string& source, const char* name) {
@@ -488,14 +505,14 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
 
 TrackResult RRTrackTracker::Track(const Frame& frame) {
   ++frame_index_;
-  if (!options_.use_flow_prior) {
-    if (lost_ && options_.use_recovery) return Recover(frame);
-    return TrackLocally(frame);
-  }
   const bool recovering = lost_ && options_.use_recovery;
-  silhouette_.release();
+  if (options_.use_flow_prior) {
+    cv::cvtColor(frame.rgb, gray_, cv::COLOR_BGR2GRAY);
+    silhouette_.release();
+  }
   TrackResult result = recovering ? Recover(frame) : TrackLocally(frame);
-  cv::cvtColor(frame.rgb, previous_gray_, cv::COLOR_BGR2GRAY);
+  if (!options_.use_flow_prior) return result;
+  std::swap(previous_gray_, gray_);
   if (lost_ || (recovering && !result.cam_from_obj)) {
     previous_silhouette_.release();
   } else if (recovering) {  // accepted: the recovered pose's silhouette
@@ -514,10 +531,8 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   if (options_.use_flow_prior && !previous_silhouette_.empty() && previous.translation.z() > 0.0 &&
       predicted.translation.z() > 0.0) {
     const TimingClock::time_point flow_start = TimingClock::now();
-    cv::Mat gray;
-    cv::cvtColor(frame.rgb, gray, cv::COLOR_BGR2GRAY);
     const Eigen::Vector2d previous_px = frame.intrinsics.Project(previous.translation);
-    const MaskMotion motion = flow_.Estimate(previous_gray_, gray, previous_silhouette_,
+    const MaskMotion motion = flow_.Estimate(previous_gray_, gray_, previous_silhouette_,
                                              frame.intrinsics.Project(predicted.translation) - previous_px);
     if (motion.valid) {
       const Eigen::Vector2d origin_px = previous_px + motion.displacement_px;
@@ -728,10 +743,11 @@ void RRTrackTracker::Consider(const Frame& frame, const Rigid3d& initial, const 
     Charge(result.module_ms, "rank", start);
     ++attempt.ranked;
     const TimingClock::time_point identity_start = TimingClock::now();
-    const cv::Rect crop = tried.evaluated.render.FullResolutionRoi() & cv::Rect(0, 0, frame.rgb.cols, frame.rgb.rows);
+    const cv::Rect crop = RenderCrop(tried.evaluated.render, frame.rgb.size());
     if (!crop.empty()) {
-      const cv::Mat silhouette = FullResolutionMask(tried.evaluated.render, frame.rgb.size());
-      tried.identity = identity_.Similarity(HueSaturationHistogram(frame.rgb(crop), silhouette(crop)));
+      cv::Mat silhouette(crop.size(), CV_8U, cv::Scalar(0));
+      UpsampleOnto(tried.evaluated.render, crop, silhouette);
+      tried.identity = identity_.Similarity(HueSaturationHistogram(frame.rgb(crop), silhouette));
     }
     Charge(result.module_ms, "identity", identity_start);
   }
@@ -1162,10 +1178,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
                         tried.evaluated.agreement.support > rho_accept + options_.strong_margin &&
                         tried.rank.compared_pixels > 0 && tried.rank.depth_inliers >= options_.strong_depth_inliers;
     const Rigid3d& pose = tried.evaluated.refined.cam_from_obj;
-    const bool agrees = pending_ &&
-                        (pose.translation - pending_->translation).norm() <=
-                            options_.confirm_translation_diameters * diameter_ &&
-                        RotationAngle(pose.rotation, pending_->rotation) <= options_.confirm_rotation_deg * M_PI / 180.0;
+    const bool agrees = pending_ && PosesAgree(pose, *pending_, options_, diameter_);
     pending_frames_ = agrees ? pending_frames_ + 1 : 1;
     pending_ = pose;
     result.signals["strong"] = strong;
@@ -1178,10 +1191,6 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   bool weak = false;
   if (accepted < 0 && options_.weak_accept_min_score > 0.0) {
     // The weak candidate that agrees with the last frame's (the best scored), else the best.
-    auto agrees_with = [&](const Rigid3d& pose, const Rigid3d& other) {
-      return (pose.translation - other.translation).norm() <= options_.confirm_translation_diameters * diameter_ &&
-             RotationAngle(pose.rotation, other.rotation) <= options_.confirm_rotation_deg * M_PI / 180.0;
-    };
     int best = -1, best_agreeing = -1;
     for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
       const RecoveryAttempt::Tried& candidate = attempt.hypotheses[i];
@@ -1192,7 +1201,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
       }
       const double score = candidate.rank.score;
       if (best < 0 || score > attempt.hypotheses[best].rank.score) best = static_cast<int>(i);
-      if (weak_pending_ && agrees_with(candidate.evaluated.refined.cam_from_obj, *weak_pending_) &&
+      if (weak_pending_ && PosesAgree(candidate.evaluated.refined.cam_from_obj, *weak_pending_, options_, diameter_) &&
           (best_agreeing < 0 || score > attempt.hypotheses[best_agreeing].rank.score)) {
         best_agreeing = static_cast<int>(i);
       }

@@ -289,9 +289,10 @@ class RRTrackTracker : public Tracker {
   /// A detection recovery waiting for confirmation: its pose and the frames that agreed.
   std::optional<Rigid3d> pending_;
   int pending_frames_ = 0;
-  /// The flow prior's inputs: the previous frame in grey and the silhouette of the pose output
-  /// there (empty when it was not tracked).
+  /// The flow prior's inputs: this frame and the previous one in grey, and the silhouette of
+  /// the pose output there (empty when it was not tracked).
   MaskFlow flow_;
+  cv::Mat gray_;
   cv::Mat previous_gray_;
   cv::Mat previous_silhouette_;
   cv::Mat silhouette_;  ///< the silhouette of this frame's output pose, set by TrackLocally
