@@ -227,9 +227,11 @@ TrackSummary TrackBenchmark(const TrackOptions& options) {
     }
   }
   const std::filesystem::path out = options.out;
-  EnsureWritableFolder(out);  // before any work: a location that cannot be written is one line
   const std::filesystem::path cache = options.cache.empty() ? out / "viewpoint_models" : std::filesystem::path(options.cache);
+  // The options are checked first (the factory touches no file), so a bad config leaves no
+  // --out folder behind; then, before any work, a location that cannot be written is one line.
   const TrackerFactory factory(config, source, cache);
+  EnsureWritableFolder(out);
 
   const BenchmarkSource bench_source = OpenDerivingBenchmark(options.bench, out / "derived");
   const std::filesystem::path bench = bench_source.data_dir;

@@ -74,6 +74,7 @@ TEST_CASE("rrbench track rejects an unknown tracker and a mismatched config", "[
                                                 Quote(config) + " --out " + Quote(directory.path() / "out"));
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Catch::Contains("unknown_key"));
+  CHECK_FALSE(fs::exists(directory.path() / "out"));  // nothing left behind
 }
 
 TEST_CASE("rrbench bench refine prints JSON with the per-stage breakdown", "[bench_command]") {
