@@ -16,7 +16,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml rgbd video)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml rgbd tracking video)
 find_package(assimp 5 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)

@@ -27,7 +27,7 @@
 #include "tracker/refine/mask_renderer.h"
 #include "tracker/refine/pose_refiner.h"
 #include "tracker/rrtrack/color_depth_segmenter.h"
-#include "tracker/rrtrack/template_bank.h"
+#include "tracker/detect/template_bank.h"
 
 namespace rrbench::tools {
 namespace {

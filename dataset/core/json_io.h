@@ -65,6 +65,12 @@ class JsonReader {
   void Read(const std::string& key, bool& value) const;
   void Read(const std::string& key, std::vector<double>& value) const;
   void Read(const std::string& key, std::vector<int>& value) const;
+  /// An options struct read, when the member `key` is present, by `T::FromJson(member,
+  /// file() + ": " + key)` (whose errors then name the file and the key).
+  template <typename T>
+  void ReadOptions(const std::string& key, T& value) const {
+    if (Has(key)) value = T::FromJson(value_->at(key), file_ + ": " + key);
+  }
   /// Throws with this location and the expectation.
   [[noreturn]] void Fail(const std::string& expected) const;
 

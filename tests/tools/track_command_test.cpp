@@ -108,8 +108,12 @@ TEST_CASE("rrbench run generates, tracks with every tracker, evaluates and repor
   REQUIRE(run.exit_code == 0);
   CHECK_THAT(run.out, Catch::Contains("poseonly ADD-S AR"));
   CHECK(fs::exists(out / "bench" / "benchmark.json"));
-  CHECK(fs::exists(out / "track" / "poseonly" / "results.jsonl"));
-  CHECK(fs::exists(out / "eval" / "poseonly" / "scores.json"));
+  for (const char* tracker : {"poseonly", "gigapose", "rgbtrack", "rrtrack"}) {
+    INFO(tracker);
+    CHECK(fs::exists(out / "track" / tracker / "results.jsonl"));
+    CHECK(fs::exists(out / "eval" / tracker / "scores.json"));
+    CHECK_THAT(run.out, Catch::Contains(std::string(tracker) + " ADD-S AR"));
+  }
   const std::string report = ReadFileToString(out / "report.md");
   CHECK_THAT(report, Catch::Contains("Table II") && Catch::Contains("MEAN"));
   const testing::CommandOutput bad = RunRrbench("run --preset " + Quote(preset) + " --out " + Quote(out) +

@@ -27,17 +27,10 @@ PoseOnlyOptions PoseOnlyOptions::FromJson(const nlohmann::json& json, const std:
   reader.ExpectObject();
   reader.RejectUnknownKeys({"viewpoint_model", "refiner", "mask_renderer", "ranker", "update_appearance"});
   PoseOnlyOptions options;
-  if (reader.Has("viewpoint_model")) {
-    options.viewpoint_model =
-        ViewpointModelOptions::FromJson(json.at("viewpoint_model"), source + ": viewpoint_model");
-  }
-  if (reader.Has("refiner")) {
-    options.refiner = PoseRefinerOptions::FromJson(json.at("refiner"), source + ": refiner");
-  }
-  if (reader.Has("mask_renderer")) {
-    options.mask_renderer = MaskRendererOptions::FromJson(json.at("mask_renderer"), source + ": mask_renderer");
-  }
-  if (reader.Has("ranker")) options.ranker = RankerOptions::FromJson(json.at("ranker"), source + ": ranker");
+  reader.ReadOptions("viewpoint_model", options.viewpoint_model);
+  reader.ReadOptions("refiner", options.refiner);
+  reader.ReadOptions("mask_renderer", options.mask_renderer);
+  reader.ReadOptions("ranker", options.ranker);
   if (reader.Has("update_appearance")) options.update_appearance = reader["update_appearance"].Bool();
   options.Check(source);
   return options;

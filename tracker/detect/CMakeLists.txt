@@ -1,5 +1,7 @@
-# Whole-frame object detection for recovery (LINE-MOD templates from online anchors). Uses
-# dataset/core; OpenCV's rgbd module (cv::linemod) is private to it.
+# Finding the object in a whole image: LINE-MOD detection from views, detections turned into poses,
+# the global-descriptor template banks (offline renders, online anchors) and 2D box tracking. Uses
+# tracker/core, tracker/refine, dataset/core, dataset/render; OpenCV's rgbd (cv::linemod) and tracking
+# (CSRT, KCF) modules are private to it.
 rrbench_add_room(tracker/detect
-  ROOMS dataset/core
-  PRIVATE opencv_rgbd)
+  ROOMS tracker/core tracker/refine dataset/core dataset/render
+  PRIVATE opencv_rgbd opencv_tracking)

@@ -4,7 +4,9 @@
 
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
+#include "tracker/baselines/gigapose_tracker.h"
 #include "tracker/baselines/poseonly_tracker.h"
+#include "tracker/baselines/rgbtrack_tracker.h"
 #include "tracker/factory/tracker_registry.h"
 #include "tracker/rrtrack/rrtrack_tracker.h"
 
@@ -25,8 +27,10 @@ nlohmann::json WithoutType(const nlohmann::json& config) {
 
 }  // namespace
 
+std::vector<std::string> TrackerFactory::BuiltInTypes() { return {"poseonly", "gigapose", "rgbtrack", "rrtrack"}; }
+
 std::vector<std::string> TrackerFactory::KnownTypes() {
-  std::vector<std::string> types = {"poseonly", "rrtrack"};
+  std::vector<std::string> types = BuiltInTypes();
   for (const std::string& name : TrackerRegistry::Global().Names()) types.push_back(name);
   return types;
 }
@@ -40,6 +44,10 @@ TrackerFactory::TrackerFactory(const nlohmann::json& config, const std::string& 
   type_ = reader["type"].String();
   if (type_ == "poseonly") {
     resolved_ = PoseOnlyOptions::FromJson(WithoutType(config), source).ToJson();
+  } else if (type_ == "gigapose") {
+    resolved_ = GigaPoseOptions::FromJson(WithoutType(config), source).ToJson();
+  } else if (type_ == "rgbtrack") {
+    resolved_ = RGBTrackOptions::FromJson(WithoutType(config), source).ToJson();
   } else if (type_ == "rrtrack") {
     resolved_ = RRTrackOptions::FromJson(WithoutType(config), source).ToJson();
   } else if (const TrackerType* external = TrackerRegistry::Global().Find(type_)) {
@@ -76,6 +84,15 @@ std::unique_ptr<Tracker> TrackerFactory::Make(const ObjectModel& object, const T
   if (type_ == "poseonly") {
     const PoseOnlyOptions options = PoseOnlyOptions::FromJson(WithoutType(resolved_), "resolved");
     return std::make_unique<PoseOnlyTracker>(object, init, options, ViewpointModelFor(object));
+  }
+  if (type_ == "gigapose") {
+    const GigaPoseOptions options = GigaPoseOptions::FromJson(WithoutType(resolved_), "resolved");
+    return std::make_unique<GigaPoseTracker>(object, init, options, ViewpointModelFor(object),
+                                             OfflineBankFor(object, init.frame.intrinsics));
+  }
+  if (type_ == "rgbtrack") {
+    const RGBTrackOptions options = RGBTrackOptions::FromJson(WithoutType(resolved_), "resolved");
+    return std::make_unique<RGBTrackTracker>(object, init, options, ViewpointModelFor(object));
   }
   if (type_ == "rrtrack") {
     const RRTrackOptions options = RRTrackOptions::FromJson(WithoutType(resolved_), "resolved");

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tracker/rrtrack/template_bank.h"
+#include "tracker/detect/template_bank.h"
 #include "tracker/core/tracker.h"
 #include "tracker/refine/viewpoint_model.h"
 
@@ -24,7 +24,10 @@ class TrackerFactory {
   TrackerFactory(const nlohmann::json& config, const std::string& source,
                  std::filesystem::path cache_dir = {});
 
-  /// "poseonly", "rrtrack", then the types added to TrackerRegistry::Global() (sorted)
+  /// The built-in types in the paper's table order: "poseonly" (FoundationPose's tracking
+  /// mode), "gigapose", "rgbtrack", "rrtrack".
+  static std::vector<std::string> BuiltInTypes();
+  /// BuiltInTypes(), then the types added to TrackerRegistry::Global() (sorted).
   static std::vector<std::string> KnownTypes();
 
   const std::string& type() const { return type_; }

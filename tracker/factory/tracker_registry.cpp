@@ -1,6 +1,9 @@
 #include "tracker/factory/tracker_registry.h"
 
+#include <algorithm>
+
 #include "dataset/core/input_error.h"
+#include "tracker/factory/tracker_factory.h"
 
 namespace rrbench {
 
@@ -11,7 +14,8 @@ TrackerRegistry& TrackerRegistry::Global() {
 
 void TrackerRegistry::Add(TrackerType type, const std::string& source) {
   if (type.name.empty()) throw InputError(source, "name", "a non-empty tracker name");
-  if (type.name == "poseonly" || type.name == "rrtrack") {
+  const std::vector<std::string> built_in = TrackerFactory::BuiltInTypes();
+  if (std::find(built_in.begin(), built_in.end(), type.name) != built_in.end()) {
     throw InputError(source, "name", "a name that is not a built-in tracker's (got \"" + type.name + "\")");
   }
   if (!type.resolve || !type.make) throw InputError(source, type.name, "both resolve and make");

@@ -149,4 +149,29 @@ MaskAgreement CompareMasks(const cv::Mat& observed, const cv::Mat& rendered) {
   return agreement;
 }
 
+void UpsampleOnto(const MaskRender& render, const cv::Rect& crop, cv::Mat out) {
+  for (int y = crop.y; y < crop.y + crop.height; ++y) {
+    const int j = static_cast<int>(std::floor((y + 0.5) * render.scale)) - render.roi_scaled.y;
+    if (j < 0 || j >= render.mask.rows) continue;
+    const uchar* row = render.mask.ptr<uchar>(j);
+    uchar* destination = out.ptr<uchar>(y - crop.y);
+    for (int x = crop.x; x < crop.x + crop.width; ++x) {
+      const int i = static_cast<int>(std::floor((x + 0.5) * render.scale)) - render.roi_scaled.x;
+      if (i >= 0 && i < render.mask.cols) destination[x - crop.x] = row[i];
+    }
+  }
+}
+
+cv::Rect RenderCrop(const MaskRender& render, const cv::Size& size) {
+  if (render.empty()) return {};
+  return render.FullResolutionRoi() & cv::Rect(0, 0, size.width, size.height);
+}
+
+cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size) {
+  cv::Mat full(size, CV_8U, cv::Scalar(0));
+  const cv::Rect crop = RenderCrop(render, size);
+  if (!crop.empty()) UpsampleOnto(render, crop, full(crop));
+  return full;
+}
+
 }  // namespace rrbench

@@ -77,4 +77,14 @@ cv::Mat SampleOnGrid(const cv::Mat& full_resolution_mask, const MaskRender& rend
 /// Agreement of an observed and a rendered mask on the same grid (both CV_8U, same size).
 MaskAgreement CompareMasks(const cv::Mat& observed, const cv::Mat& rendered);
 
+/// A render's grid upsampled (nearest) onto the full-resolution rectangle `crop`, written into
+/// `out` (CV_8U, crop-sized, zero beforehand; a view into a larger image is fine).
+void UpsampleOnto(const MaskRender& render, const cv::Rect& crop, cv::Mat out);
+
+/// The part of the frame of `size` a render covers (empty for an empty render).
+cv::Rect RenderCrop(const MaskRender& render, const cv::Size& size);
+
+/// The frame-size CV_8U mask of a render (its grid upsampled onto its crop).
+cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size);
+
 }  // namespace rrbench

@@ -15,11 +15,6 @@
 namespace rrbench {
 namespace {
 
-/// Adds the time since `start` to `module_ms[name]`.
-void Charge(std::map<std::string, double>& module_ms, const std::string& name, TimingClock::time_point start) {
-  module_ms[name] += MillisecondsSince(start);
-}
-
 /// P, S and IoU of an observed full-frame mask against a rendered silhouette, on the render's
 /// grid. Observed pixels outside the render's crop count in |M| (they are unexplained).
 MaskAgreement Agreement(const Segmentation& observed, const MaskRender& render) {
@@ -39,35 +34,6 @@ MaskAgreement Agreement(const Segmentation& observed, const MaskRender& render) 
   const double union_area = observed_area + agreement.rendered_area - intersection;
   agreement.iou = union_area > 0.0 ? intersection / union_area : 0.0;
   return agreement;
-}
-
-/// A render's grid upsampled onto the full-resolution rectangle `crop`, written into `out` (CV_8U,
-/// crop-sized, zero beforehand; a view into a larger image is fine).
-void UpsampleOnto(const MaskRender& render, const cv::Rect& crop, cv::Mat out) {
-  for (int y = crop.y; y < crop.y + crop.height; ++y) {
-    const int j = static_cast<int>(std::floor((y + 0.5) * render.scale)) - render.roi_scaled.y;
-    if (j < 0 || j >= render.mask.rows) continue;
-    const uchar* row = render.mask.ptr<uchar>(j);
-    uchar* destination = out.ptr<uchar>(y - crop.y);
-    for (int x = crop.x; x < crop.x + crop.width; ++x) {
-      const int i = static_cast<int>(std::floor((x + 0.5) * render.scale)) - render.roi_scaled.x;
-      if (i >= 0 && i < render.mask.cols) destination[x - crop.x] = row[i];
-    }
-  }
-}
-
-/// The part of the frame of `size` a render covers (empty for an empty render).
-cv::Rect RenderCrop(const MaskRender& render, const cv::Size& size) {
-  if (render.empty()) return {};
-  return render.FullResolutionRoi() & cv::Rect(0, 0, size.width, size.height);
-}
-
-/// The frame-size CV_8U mask of a render (its grid upsampled onto its crop).
-cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size) {
-  cv::Mat full(size, CV_8U, cv::Scalar(0));
-  const cv::Rect crop = RenderCrop(render, size);
-  if (!crop.empty()) UpsampleOnto(render, crop, full(crop));
-  return full;
 }
 
 /// Whether two poses agree within the recovery confirmation's bounds.
@@ -377,7 +343,7 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
     if (descriptor.size() > 0) online_bank_.AddAnchor(descriptor, compensation.transpose() * init.cam_from_obj.rotation);
   }
   if (options_.use_recovery && options_.use_detector) {
-    detector_ = std::make_unique<LineModDetector>(options_.detector);
+    detector_ = std::make_unique<PosedDetector>(std::make_unique<LineModDetector>(options_.detector));
     AddDetectorView(init.frame, init.visible_mask, init.cam_from_obj, nullptr);
   }
   history_.push_back(init.cam_from_obj);
@@ -918,68 +884,20 @@ nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int a
 
 void RRTrackTracker::AddDetectorView(const Frame& frame, const cv::Mat& mask, const Rigid3d& cam_from_obj,
                                      TrackResult* result) {
-  const double origin_depth = cam_from_obj.translation.z();
-  if (origin_depth <= 0.0 || cv::countNonZero(mask) == 0) return;
+  if (cam_from_obj.translation.z() <= 0.0 || cv::countNonZero(mask) == 0) return;
   const TimingClock::time_point start = TimingClock::now();
-  const int id = static_cast<int>(detector_views_.size());
-  const ViewOutcome outcome = detector_->AddView(frame.rgb, mask, id);
-  if (outcome.added) {
-    DetectorView view;
-    const Eigen::Vector2d origin_px = frame.intrinsics.Project(cam_from_obj.translation);
-    view.centred_rotation = ViewpointCompensation(frame.intrinsics, origin_px).transpose() * cam_from_obj.rotation;
-    const cv::Rect box = cv::boundingRect(mask);
-    view.origin_offset = (origin_px - MaskBoxCentre(mask)) / std::sqrt(static_cast<double>(box.area()));
-    view.origin_depth = origin_depth;
-    const double surface = frame.depth.empty() ? 0.0 : MedianDepthInMask(frame.depth, mask);
-    if (surface > 0.0) view.depth_offset = origin_depth - surface;
-    detector_views_.push_back(view);
-  }
+  const ViewOutcome outcome = detector_->AddView(frame, mask, cam_from_obj);
   if (result) {
     Charge(result->module_ms, "detector_view", start);
     if (!outcome.added) result->signals["detector_view_refused"] = outcome.Reason();
   }
 }
 
-namespace {
-
-/// The measured depth of the surface in the central half of `box` closest to `guess` (the
-/// median of the measurements within 40% of it); 0 when none is.
-double SurfaceDepthNear(const cv::Mat& depth, const cv::Rect2d& box, double guess) {
-  if (depth.empty() || !(guess > 0.0)) return 0.0;
-  const cv::Rect centre = cv::Rect(cv::Rect2d(box.x + 0.25 * box.width, box.y + 0.25 * box.height,
-                                              0.5 * box.width, 0.5 * box.height)) &
-                          cv::Rect(0, 0, depth.cols, depth.rows);
-  std::vector<float> near;
-  for (int y = centre.y; y < centre.y + centre.height; ++y) {
-    const float* row = depth.ptr<float>(y);
-    for (int x = centre.x; x < centre.x + centre.width; ++x) {
-      if (row[x] > 0.0f && std::abs(row[x] - guess) < 0.4 * guess) near.push_back(row[x]);
-    }
-  }
-  if (near.empty()) return 0.0;
-  std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
-  return near[near.size() / 2];
-}
-
-}  // namespace
-
 int RRTrackTracker::ConsiderDetection(const Frame& frame, const Detection& detection, int region_index,
                                      RecoveryAttempt& attempt, TrackResult& result) {
-  const Intrinsics& k = frame.intrinsics;
-  const DetectorView& view = detector_views_[detection.view];
-  // The view's pose moved to the box: its origin where the view's sat relative to its box,
-  // its depth from the surface measured there (or, without one, from the scale).
-  const Eigen::Vector2d box_centre(detection.box.x + 0.5 * (detection.box.width - 1.0),
-                                   detection.box.y + 0.5 * (detection.box.height - 1.0));
-  const Eigen::Vector2d origin_px = box_centre + view.origin_offset * std::sqrt(detection.box.area());
-  double depth = view.origin_depth / detection.scale;
-  const double offset = std::isnan(view.depth_offset) ? 0.5 * bounding_radius_ : view.depth_offset;
-  const double surface = SurfaceDepthNear(frame.depth, detection.box, depth - offset);
-  if (surface > 0.0) depth = surface + offset;
-  if (!(depth > 0.0)) return -1;
-  const Eigen::Matrix3d rotation = ViewpointCompensation(k, origin_px) * view.centred_rotation;
-  return ConsiderAt(frame, Rigid3d(rotation, k.BackProject(origin_px, depth)), region_index, "detect",
-                    detection.score, attempt, result);
+  const std::optional<Rigid3d> initial = detector_->PoseOf(detection, frame, 0.5 * bounding_radius_);
+  if (!initial) return -1;
+  return ConsiderAt(frame, *initial, region_index, "detect", detection.score, attempt, result);
 }
 
 int RRTrackTracker::ConsiderAt(const Frame& frame, const Rigid3d& initial, int region_index, const char* source,
@@ -1034,9 +952,10 @@ void RRTrackTracker::TryDepthProposals(const Frame& frame, RecoveryAttempt& atte
   Eigen::Matrix3d centred_rotation = ViewpointCompensation(k, k.Project(history_.back().translation)).transpose() *
                                      history_.back().rotation;
   double offset = 0.5 * bounding_radius_;
-  if (!detector_views_.empty()) {
-    centred_rotation = detector_views_.back().centred_rotation;
-    if (!std::isnan(detector_views_.back().depth_offset)) offset = detector_views_.back().depth_offset;
+  if (detector_ && detector_->view_count() > 0) {
+    const PosedView& newest = detector_->views().back();
+    centred_rotation = newest.centred_rotation;
+    if (!std::isnan(newest.depth_offset)) offset = newest.depth_offset;
   }
   int retrieval_mask = -1, retrieval_region = -1;
   const cv::Rect image(0, 0, k.width, k.height);
@@ -1051,7 +970,7 @@ void RRTrackTracker::TryDepthProposals(const Frame& frame, RecoveryAttempt& atte
                                        proposal.box.height + 2 * grow) &
                               image;
       start = TimingClock::now();
-      const std::vector<Detection> found = detector_->Detect(frame.rgb, region, size);
+      const std::vector<Detection> found = detector_->detector().Detect(frame.rgb, region, size);
       Charge(result.module_ms, "detect", start);
       if (!found.empty()) ConsiderDetection(frame, found.front(), region_index, attempt, result);
     }
@@ -1090,7 +1009,7 @@ void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt,
     predicted = last.centre + velocity * elapsed;
   }
   size = std::max(size, 4.0);
-  const double factor = detector_->SearchFactor(size);
+  const double factor = detector_->detector().SearchFactor(size);
   const double half_budget = 0.5 * options_.detect_budget_px / (factor * factor);  // image pixels
   const double half = std::min(0.5 * options_.detect_region_sizes * size + 0.5 * velocity.norm() * elapsed +
                                    options_.min_search_margin_px,
@@ -1101,7 +1020,7 @@ void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt,
                           image;
   TimingClock::time_point start = TimingClock::now();
   std::vector<Detection> found;
-  if (region.area() > 0) found = detector_->Detect(frame.rgb, region, size);
+  if (region.area() > 0) found = detector_->detector().Detect(frame.rgb, region, size);
   int strips = 0, strip = -1;
   if (options_.full_frame_search) {
     // One tile of the whole frame per frame, tiles overlapping by two object sizes, each within
@@ -1113,7 +1032,7 @@ void RRTrackTracker::TryDetections(const Frame& frame, RecoveryAttempt& attempt,
     strip = (recovering_frames_ - 1) % strips;
     const int column = strip % columns, row = strip / columns;
     const cv::Rect tile = cv::Rect(column * side - overlap, row * side - overlap, side + 2 * overlap, side + 2 * overlap) & image;
-    for (const Detection& detection : detector_->Detect(frame.rgb, tile, size)) found.push_back(detection);
+    for (const Detection& detection : detector_->detector().Detect(frame.rgb, tile, size)) found.push_back(detection);
   }
   std::stable_sort(found.begin(), found.end(), [](const Detection& a, const Detection& b) { return a.score > b.score; });
   found = SuppressOverlaps(found, options_.detector.nms_iou, options_.detector.max_detections);

@@ -11,6 +11,7 @@
 #include "tracker/detect/depth_proposals.h"
 #include "tracker/detect/hue_saturation_histogram.h"
 #include "tracker/detect/linemod_detector.h"
+#include "tracker/detect/posed_detector.h"
 #include "tracker/rrtrack/adaptive_threshold.h"
 #include "tracker/rrtrack/color_depth_segmenter.h"
 #include "tracker/rrtrack/mask_flow.h"
@@ -18,7 +19,7 @@
 #include "tracker/refine/pose_refiner.h"
 #include "tracker/refine/ranker.h"
 #include "tracker/rrtrack/segmenter.h"
-#include "tracker/rrtrack/template_bank.h"
+#include "tracker/detect/template_bank.h"
 #include "tracker/core/tracker.h"
 #include "tracker/refine/viewpoint_model.h"
 
@@ -188,16 +189,6 @@ class RRTrackTracker : public Tracker {
   struct Hypothesis;
   struct RecoveryAttempt;
   struct CandidateRegion;
-  /// What recovery needs of a detector view to turn a detection of it into a pose.
-  struct DetectorView {
-    /// The view's rotation with viewpoint compensation undone (as if its origin were on the axis).
-    Eigen::Matrix3d centred_rotation = Eigen::Matrix3d::Identity();
-    /// The projected origin minus the mask box centre, in units of the box size (sqrt area).
-    Eigen::Vector2d origin_offset = Eigen::Vector2d::Zero();
-    double origin_depth = 0.0;  ///< the origin's z, metres
-    /// The origin's z minus the median measured depth in the mask; NaN without depth.
-    double depth_offset = std::numeric_limits<double>::quiet_NaN();
-  };
   TrackResult TrackLocally(const Frame& frame);
   /// Recovery (the paper's Sec. III-E), in stages, each adding to `attempt`: the local
   /// hypothesis, the candidate regions ranked by bank similarity, the retrieval hypotheses of
@@ -269,8 +260,7 @@ class RRTrackTracker : public Tracker {
   double reference_area_px_ = 1.0;
   double reference_depth_ = 0.0;
 
-  std::unique_ptr<Detector> detector_;
-  std::vector<DetectorView> detector_views_;  ///< by the view id given to the detector
+  std::unique_ptr<PosedDetector> detector_;  ///< the views carry the poses they were seen at
   /// The last stable frames' mask box centres and sizes (px), newest last: the image motion
   /// the search region is extrapolated with.
   struct Sighting {

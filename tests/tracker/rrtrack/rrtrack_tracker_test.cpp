@@ -6,6 +6,7 @@
 #include "dataset/core/random.h"
 #include "dataset/core/surface_sampling.h"
 #include "tracker/synthetic_scene.h"
+#include "tracker/test_sequences.h"
 #include "tracker/factory/tracker_factory.h"
 
 namespace rrbench {
@@ -15,56 +16,9 @@ nlohmann::json SmallConfig(const std::string& type) {
   return {{"type", type}, {"viewpoint_model", {{"n_divides", 2}, {"image_size", 128}}}};
 }
 
-/// ADD-S (mean closest-point distance), metres: the symmetric-aware error the recovery
-/// criterion uses.
-double AddS(const std::vector<Eigen::Vector3d>& points, const Rigid3d& estimate, const Rigid3d& truth) {
-  double sum = 0.0;
-  for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3d e = estimate * p;
-    double best = 1e30;
-    for (const Eigen::Vector3d& q : points) best = std::min(best, (e - truth * q).squaredNorm());
-    sum += std::sqrt(best);
-  }
-  return sum / points.size();
-}
-
-/// A sequence in which the object moves slowly, leaves the view for `absent` frames and comes
-/// back elsewhere, turned by `turn_deg` degrees.
-struct Sequence {
-  std::vector<testing::TestView> views;
-  std::vector<bool> visible;
-};
-
-Sequence VanishAndReappear(const testing::TestAsset& asset, int before, int absent, int after,
-                           double turn_deg = 40.0,
-                           const Eigen::Vector3d& reappear_at = Eigen::Vector3d(0.04, -0.02, 0.5)) {
-  testing::TestScene scene(asset);
-  const Intrinsics camera = testing::TestIntrinsics();
-  SensorModel tof;
-  tof.kind = SensorModel::Kind::kTof;
-  Rng rng(31);
-  Rigid3d pose(rng.UniformRotation(), Eigen::Vector3d(-0.02, 0.0, 0.45));
-  Sequence sequence;
-  int frame = 0;
-  auto add = [&](const Rigid3d& shown, bool visible) {
-    sequence.views.push_back(scene.Render(shown, camera, tof, frame++));
-    sequence.visible.push_back(visible);
-  };
-  for (int i = 0; i <= before; ++i) {
-    add(pose, true);
-    pose = Rigid3d(pose.rotation * AxisAngleRotation(Eigen::Vector3d::UnitY(), 2.0 * M_PI / 180.0),
-                   pose.translation + Eigen::Vector3d(0.003, 0.001, 0.0));
-  }
-  const Rigid3d away(pose.rotation, Eigen::Vector3d(1.5, 0.0, 0.45));  // far out of view
-  for (int i = 0; i < absent; ++i) add(away, false);
-  pose = Rigid3d(pose.rotation * AxisAngleRotation(Eigen::Vector3d::UnitX(), turn_deg * M_PI / 180.0),
-                 reappear_at);
-  for (int i = 0; i < after; ++i) {
-    add(pose, true);
-    pose = Rigid3d(pose.rotation, pose.translation + Eigen::Vector3d(-0.001, 0.0, 0.0));
-  }
-  return sequence;
-}
+using testing::AddS;
+using testing::Sequence;
+using testing::VanishAndReappear;
 
 TEST_CASE("rrtrack follows slow motion with high mask agreement", "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];

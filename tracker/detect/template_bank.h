@@ -10,6 +10,7 @@
 #include "dataset/core/intrinsics.h"
 #include "dataset/core/mesh.h"
 #include "dataset/core/rigid3.h"
+#include "tracker/core/viewpoint_compensation.h"
 
 namespace rrbench {
 
@@ -150,13 +151,5 @@ class TemplateBank {
   bool offline_ = false;
   Eigen::Vector3d center_in_obj_ = Eigen::Vector3d::Zero();
 };
-
-/// The rotation that turns the optical axis (0, 0, 1) onto the viewing ray through `pixel`
-/// (image coordinates, pixel centres at integers: Intrinsics::BackProject), about the axis
-/// perpendicular to both (the smallest such rotation; identity at the principal point):
-/// an object seen at `pixel` with camera rotation R looks like an object on the axis with
-/// rotation ViewpointCompensation(...)^T * R. Recovery uses it both ways (paper: "viewpoint
-/// compensation is applied to the offline hypotheses").
-Eigen::Matrix3d ViewpointCompensation(const Intrinsics& intrinsics, const Eigen::Vector2d& pixel);
 
 }  // namespace rrbench

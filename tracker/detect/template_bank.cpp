@@ -1,4 +1,4 @@
-#include "tracker/rrtrack/template_bank.h"
+#include "tracker/detect/template_bank.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -122,11 +122,6 @@ TemplateBankOptions TemplateBankOptions::FromJson(const nlohmann::json& json,
 int DescriptorSize(const TemplateBankOptions&) {
   const int pools = kPoolCells * kPoolCells, histograms = kHistogramCells * kHistogramCells;
   return pools + histograms * kOrientationBins + pools + histograms * kNormalBins;
-}
-
-Eigen::Matrix3d ViewpointCompensation(const Intrinsics& intrinsics, const Eigen::Vector2d& pixel) {
-  const Eigen::Vector3d ray = intrinsics.BackProject(pixel, 1.0).normalized();
-  return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray).toRotationMatrix();
 }
 
 namespace {
