@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,20 @@ inline Rigid3d RandomTestPose(Rng& rng) {
 inline Rigid3d Perturb(const Rigid3d& pose, double max_angle, double max_translation, Rng& rng) {
   const Eigen::Matrix3d delta = AxisAngleRotation(rng.UnitVector(), rng.Uniform(0.0, max_angle));
   return Rigid3d(pose.rotation * delta, pose.translation + rng.Uniform(0.0, max_translation) * rng.UnitVector());
+}
+
+/// The camera's direction seen from the object: the camera centre in the object frame, unit.
+inline Eigen::Vector3d ViewInObj(const Rigid3d& cam_from_obj) {
+  return (-(cam_from_obj.rotation.transpose() * cam_from_obj.translation)).normalized();
+}
+
+/// IoU of two masks (non-zero = set) of the same size.
+inline double MaskIou(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat both, either;
+  cv::bitwise_and(a != 0, b != 0, both);
+  cv::bitwise_or(a != 0, b != 0, either);
+  const int union_area = cv::countNonZero(either);
+  return union_area > 0 ? double(cv::countNonZero(both)) / union_area : 0.0;
 }
 
 }  // namespace rrbench::testing

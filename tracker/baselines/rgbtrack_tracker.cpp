@@ -14,24 +14,6 @@
 namespace rrbench {
 namespace {
 
-/// The full-resolution bounding box of a render's silhouette (empty for an empty render).
-cv::Rect SilhouetteBox(const MaskRender& render) {
-  if (render.empty()) return {};
-  const cv::Rect grid = cv::boundingRect(render.mask);
-  const double x0 = (render.roi_scaled.x + grid.x) / render.scale;
-  const double y0 = (render.roi_scaled.y + grid.y) / render.scale;
-  const double x1 = (render.roi_scaled.x + grid.x + grid.width) / render.scale;
-  const double y1 = (render.roi_scaled.y + grid.y + grid.height) / render.scale;
-  return cv::Rect(cv::Point(static_cast<int>(std::floor(x0)), static_cast<int>(std::floor(y0))),
-                  cv::Point(static_cast<int>(std::ceil(x1)), static_cast<int>(std::ceil(y1))));
-}
-
-double Iou(const cv::Rect& a, const cv::Rect& b) {
-  const double both = (a & b).area();
-  const double either = a.area() + b.area() - both;
-  return either > 0.0 ? both / either : 0.0;
-}
-
 cv::Rect Grown(const cv::Rect& box, double factor, const cv::Size& image) {
   const int dx = static_cast<int>(std::ceil(0.5 * (factor - 1.0) * box.width));
   const int dy = static_cast<int>(std::ceil(0.5 * (factor - 1.0) * box.height));
@@ -153,7 +135,7 @@ RGBTrackTracker::Candidate RGBTrackTracker::Evaluate(const Frame& frame, const R
   static_cast<RankedPose&>(candidate) =
       RefineAndRank(refiner_, mask_renderer_, ranker_, frame, initial, result.module_ms);
   candidate.silhouette_box = SilhouetteBox(candidate.render);
-  if (box) candidate.iou = Iou(candidate.silhouette_box, *box);
+  if (box) candidate.iou = BoxIou(candidate.silhouette_box, *box);
   return candidate;
 }
 

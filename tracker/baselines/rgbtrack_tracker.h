@@ -35,8 +35,9 @@ struct RGBTrackOptions {
   /// A pose that scores this well is kept even when the box disagrees: the box tracker drifted
   /// (onto the arm that holds the object, say) and restarts on the pose's silhouette.
   double box_reset_score = 0.7;
-  /// A re-initialisation (from the box or the detector) is accepted at this ranker score.
-  double reinit_min_score = 0.3;
+  /// A re-initialisation (from the box or the detector) is accepted at this ranker score (chosen
+  /// on dev among 0.3 and 0.5: MEAN ADD-S AR 43.4 -> 44.4, silent failures 25.3 -> 17.3%).
+  double reinit_min_score = 0.5;
   /// Frames between the detector views written while tracking, and the score they need.
   int view_interval = 10;
   double view_min_score = 0.5;

@@ -167,6 +167,16 @@ cv::Rect RenderCrop(const MaskRender& render, const cv::Size& size) {
   return render.FullResolutionRoi() & cv::Rect(0, 0, size.width, size.height);
 }
 
+cv::Rect SilhouetteBox(const MaskRender& render) {
+  if (render.empty()) return {};
+  const cv::Rect grid = cv::boundingRect(render.mask);
+  const double s = render.scale;
+  return cv::Rect(cv::Point(static_cast<int>(std::floor((render.roi_scaled.x + grid.x) / s)),
+                            static_cast<int>(std::floor((render.roi_scaled.y + grid.y) / s))),
+                  cv::Point(static_cast<int>(std::ceil((render.roi_scaled.x + grid.x + grid.width) / s)),
+                            static_cast<int>(std::ceil((render.roi_scaled.y + grid.y + grid.height) / s))));
+}
+
 cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size) {
   cv::Mat full(size, CV_8U, cv::Scalar(0));
   const cv::Rect crop = RenderCrop(render, size);

@@ -84,6 +84,10 @@ void UpsampleOnto(const MaskRender& render, const cv::Rect& crop, cv::Mat out);
 /// The part of the frame of `size` a render covers (empty for an empty render).
 cv::Rect RenderCrop(const MaskRender& render, const cv::Size& size);
 
+/// The full-resolution bounding box of a render's silhouette, its grid cells' edges rounded
+/// outwards (empty for an empty render).
+cv::Rect SilhouetteBox(const MaskRender& render);
+
 /// The frame-size CV_8U mask of a render (its grid upsampled onto its crop).
 cv::Mat FullResolutionMask(const MaskRender& render, const cv::Size& size);
 

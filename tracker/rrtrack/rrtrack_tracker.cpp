@@ -11,6 +11,7 @@
 #include "dataset/core/json_io.h"
 #include "tracker/core/mask_statistics.h"
 #include "tracker/core/module_timing.h"
+#include "tracker/rrtrack/box_segmenter.h"
 
 namespace rrbench {
 namespace {
@@ -61,6 +62,10 @@ void RRTrackOptions::Check(const std::string& source) const {
   mask_renderer.Check(source + ": mask_renderer");
   ranker.Check(source + ": ranker");
   segmenter.Check(source + ": segmenter");
+  if (backbone != "color_depth" && backbone != "box") {
+    throw InputError(source, "backbone", "\"color_depth\" or \"box\" (got \"" + backbone + "\")");
+  }
+  box_tracker.Check(source + ": box_tracker");
   template_bank.Check(source + ": template_bank");
   detector.Check(source + ": detector");
   depth_proposals.Check(source + ": depth_proposals");
@@ -145,6 +150,8 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"mask_renderer", mask_renderer.ToJson()},
           {"ranker", ranker.ToJson()},
           {"segmenter", segmenter.ToJson()},
+          {"backbone", backbone},
+          {"box_tracker", box_tracker.ToJson()},
           {"template_bank", template_bank.ToJson()},
           {"detector", detector.ToJson()},
           {"depth_proposals", depth_proposals.ToJson()},
@@ -224,6 +231,8 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
     options.mask_renderer = MaskRendererOptions::FromJson(part("mask_renderer"), where("mask_renderer"));
   }
   if (reader.Has("ranker")) options.ranker = RankerOptions::FromJson(part("ranker"), where("ranker"));
+  if (reader.Has("backbone")) options.backbone = reader["backbone"].String();
+  if (reader.Has("box_tracker")) options.box_tracker = BoxTrackerOptions::FromJson(part("box_tracker"), where("box_tracker"));
   if (reader.Has("segmenter")) {
     options.segmenter = ColorDepthSegmenterOptions::FromJson(part("segmenter"), where("segmenter"));
   }
@@ -332,6 +341,9 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
   const Eigen::Vector3d view_in_obj = ViewDirectionInObj(init.cam_from_obj, center_in_obj_);
   segmenter_ = std::make_unique<ColorDepthSegmenter>(init.frame, init.visible_mask, view_in_obj,
                                                      diameter_, options.segmenter);
+  if (options_.backbone == "box") {
+    segmenter_ = std::make_unique<BoxSegmenter>(std::move(segmenter_), init.frame, init.visible_mask, options.box_tracker);
+  }
   if (!offline_bank_ && options_.use_recovery) {
     offline_bank_ = std::make_shared<const TemplateBank>(
         TemplateBank::BuildOffline(object.mesh, init.frame.intrinsics, options.template_bank));
@@ -471,12 +483,19 @@ void RRTrackTracker::WriteMemories(const Frame& frame, const Segmentation& obser
 
 TrackResult RRTrackTracker::Track(const Frame& frame) {
   ++frame_index_;
+  double backbone_ms = -1.0;
+  if (options_.backbone != "color_depth") {
+    const TimingClock::time_point start = TimingClock::now();
+    segmenter_->BeginFrame(frame);
+    backbone_ms = MillisecondsSince(start);
+  }
   const bool recovering = lost_ && options_.use_recovery;
   if (options_.use_flow_prior) {
     cv::cvtColor(frame.rgb, gray_, cv::COLOR_BGR2GRAY);
     silhouette_.release();
   }
   TrackResult result = recovering ? Recover(frame) : TrackLocally(frame);
+  if (backbone_ms >= 0.0) result.module_ms["box_tracker"] = backbone_ms;
   if (!options_.use_flow_prior) return result;
   std::swap(previous_gray_, gray_);
   if (lost_ || (recovering && !result.cam_from_obj)) {

@@ -10,6 +10,7 @@
 
 #include "tracker/detect/depth_proposals.h"
 #include "tracker/detect/hue_saturation_histogram.h"
+#include "tracker/detect/box_tracker.h"
 #include "tracker/detect/linemod_detector.h"
 #include "tracker/detect/posed_detector.h"
 #include "tracker/rrtrack/adaptive_threshold.h"
@@ -35,6 +36,11 @@ struct RRTrackOptions {
   MaskRendererOptions mask_renderer;
   RankerOptions ranker;
   ColorDepthSegmenterOptions segmenter;
+  /// The 2D stream's backbone (the paper's Table III): "color_depth" (the colour-depth segmenter
+  /// alone, CUTIE's stand-in) or "box" (BoxSegmenter: a CSRT box tracker places the
+  /// colour-depth segmenter, OSTrack's stand-in). The flow backbone is use_flow_prior.
+  std::string backbone = "color_depth";
+  BoxTrackerOptions box_tracker;  ///< the "box" backbone's box tracker
   TemplateBankOptions template_bank;
   LineModDetectorOptions detector;
   DepthProposalOptions depth_proposals;

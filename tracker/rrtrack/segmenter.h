@@ -34,6 +34,9 @@ struct Segmentation {
 class Segmenter {
  public:
   virtual ~Segmenter() = default;
+  /// Called once per frame before any Propagate or Search of it: a segmenter that follows the
+  /// target from frame to frame (a box tracker) advances here. Does nothing by default.
+  virtual void BeginFrame(const Frame& frame) { (void)frame; }
   /// The target's mask in `frame` near the silhouette predicted for it: `predicted` is the
   /// MaskRender of the predicted pose (its crop and grid, its depth), seen from
   /// `predicted_view_in_obj` (unit, object frame; it selects the long-term memory to read).

@@ -15,22 +15,11 @@ namespace {
 
 using testing::TestAsset;
 using testing::TestScene;
+using testing::MaskIou;
 using testing::TestView;
+using testing::ViewInObj;
 
 constexpr double kDegree = M_PI / 180.0;
-
-/// The camera's direction seen from the object: the camera centre in the object frame, unit.
-Eigen::Vector3d ViewInObj(const Rigid3d& cam_from_obj) {
-  return (-(cam_from_obj.rotation.transpose() * cam_from_obj.translation)).normalized();
-}
-
-double Iou(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat both, either;
-  cv::bitwise_and(a != 0, b != 0, both);
-  cv::bitwise_or(a != 0, b != 0, either);
-  const int union_area = cv::countNonZero(either);
-  return union_area > 0 ? double(cv::countNonZero(both)) / union_area : 0.0;
-}
 
 /// `pose` off by exactly `angle` radians about a random axis through the object origin and
 /// `translation` metres in a random direction.
@@ -108,8 +97,8 @@ TEST_CASE("ColorDepthSegmenter propagates the visible mask from a true or slight
       const Segmentation off = segmenter.Propagate(view.frame, setup.renderer.Render(wrong, setup.camera),
                                                    ViewInObj(wrong), margin);
       INFO(asset.name << " trial " << trial);
-      CHECK(Iou(exact.mask, view.visible_mask) > 0.85);
-      CHECK(Iou(off.mask, view.visible_mask) > 0.7);
+      CHECK(MaskIou(exact.mask, view.visible_mask) > 0.85);
+      CHECK(MaskIou(off.mask, view.visible_mask) > 0.7);
       // The reported area and region describe the mask.
       CHECK(exact.area == cv::countNonZero(exact.mask));
       CHECK(exact.mask.size() == view.frame.rgb.size());
@@ -154,7 +143,7 @@ TEST_CASE("ColorDepthSegmenter excludes an occluder nearer than the predicted su
   CHECK(cv::countNonZero(in_patch) < 0.03 * cv::countNonZero(visible_patch));
   cv::Mat unoccluded;
   cv::bitwise_and(view.visible_mask, ~patch_mask, unoccluded);
-  CHECK(Iou(with_occluder.mask, unoccluded) > 0.8);
+  CHECK(MaskIou(with_occluder.mask, unoccluded) > 0.8);
 
   // Control: at the object's depth the same pixels are kept, so it is the depth test that
   // excludes the occluder.
@@ -184,7 +173,7 @@ TEST_CASE("ColorDepthSegmenter keeps only the regions connected to the predictio
   const Segmentation s = segmenter.Propagate(frame, predicted, ViewInObj(pose), margin);
   REQUIRE(s.roi.contains(blob.br()));
   CHECK(cv::countNonZero(s.mask(blob)) == 0);
-  CHECK(Iou(s.mask, view.visible_mask) > 0.85);
+  CHECK(MaskIou(s.mask, view.visible_mask) > 0.85);
 }
 
 TEST_CASE("ColorDepthSegmenter's entropy is in [0, 1] and higher when the target looks like the background",
@@ -227,8 +216,8 @@ TEST_CASE("ColorDepthSegmenter falls back on the predicted silhouette without co
   Frame frame = Camouflaged(setup, view);
   frame.depth = cv::Mat::zeros(frame.depth.size(), CV_32F);  // no depth measured
   const Segmentation s = segmenter.Propagate(frame, setup.renderer.Render(pose, setup.camera), ViewInObj(pose), 16.0);
-  INFO("IoU " << Iou(s.mask, view.visible_mask) << " H " << s.entropy);
-  CHECK(Iou(s.mask, view.visible_mask) > 0.8);
+  INFO("IoU " << MaskIou(s.mask, view.visible_mask) << " H " << s.entropy);
+  CHECK(MaskIou(s.mask, view.visible_mask) > 0.8);
   CHECK(s.entropy > 0.8);  // and says that it saw nothing to support it
 }
 
@@ -265,12 +254,12 @@ TEST_CASE("ColorDepthSegmenter's Search finds the target far from the last predi
     // The old prediction no longer finds it ...
     const Segmentation stale = segmenter.Propagate(view.frame, setup.renderer.Render(start, setup.camera),
                                                    ViewInObj(start), 16.0);
-    CHECK(Iou(stale.mask, view.visible_mask) < 0.1);
+    CHECK(MaskIou(stale.mask, view.visible_mask) < 0.1);
     // ... the whole-frame search does.
     const std::vector<Segmentation> candidates = segmenter.Search(view.frame, 3);
     REQUIRE_FALSE(candidates.empty());
     CHECK(candidates.size() <= 3);
-    CHECK(Iou(candidates[0].mask, view.visible_mask) > 0.5);
+    CHECK(MaskIou(candidates[0].mask, view.visible_mask) > 0.5);
     for (size_t i = 1; i < candidates.size(); ++i) CHECK(candidates[i].likelihood <= candidates[i - 1].likelihood);
     for (const Segmentation& c : candidates) {
       CHECK(c.area == cv::countNonZero(c.mask));

@@ -40,6 +40,26 @@ TEST_CASE("rrtrack follows slow motion with high mask agreement", "[rrtrack]") {
   }
 }
 
+TEST_CASE("rrtrack with the box backbone follows slow motion, its box tracker timed", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const Sequence sequence = VanishAndReappear(asset, 10, 0, 0);
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  nlohmann::json config = SmallConfig("rrtrack");
+  config["backbone"] = "box";
+  const TrackerFactory factory(config, "test");
+  const testing::TestView& first = sequence.views.front();
+  std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+  for (size_t i = 1; i < sequence.views.size(); ++i) {
+    const TrackResult result = tracker->Track(sequence.views[i].frame);
+    INFO("frame " << i << " signals " << result.signals.dump());
+    REQUIRE(result.cam_from_obj.has_value());
+    CHECK((result.state == TrackState::kTracking || result.state == TrackState::kCorrecting));
+    CHECK((result.cam_from_obj->translation - sequence.views[i].cam_from_obj.translation).norm() < 0.005);
+    CHECK(result.signals.at("P").get<double>() > 0.8);
+    CHECK(result.module_ms.count("box_tracker") == 1);
+  }
+}
+
 TEST_CASE("rrtrack reports the loss and recovers after the object comes back, poseonly does not",
           "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
@@ -258,6 +278,8 @@ TEST_CASE("RRTrackOptions rejects unknown keys and bad values, and round-trips",
   CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"use_recover", true}}, "config.json"),
                     Catch::Contains("use_recover"));
   CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"retrieval_k", 0}}, "config.json"), Catch::Contains("retrieval_k"));
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"backbone", "ostrack"}}, "config.json"),
+                    Catch::Contains("backbone") && Catch::Contains("ostrack"));
   CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"precision_track", {{"k", -1}}}}, "config.json"),
                     Catch::Contains("precision_track"));
   const RRTrackOptions options = RRTrackOptions::FromJson({{"use_snap", false}}, "config.json");
