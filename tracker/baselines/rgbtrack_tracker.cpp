@@ -14,6 +14,7 @@
 namespace rrbench {
 namespace {
 
+/// `box` grown about its centre by `factor` in each direction, clipped to the image.
 cv::Rect Grown(const cv::Rect& box, double factor, const cv::Size& image) {
   const int dx = static_cast<int>(std::ceil(0.5 * (factor - 1.0) * box.width));
   const int dy = static_cast<int>(std::ceil(0.5 * (factor - 1.0) * box.height));
