@@ -91,8 +91,11 @@ GigaPoseOptions GigaPoseOptions::FromJson(const nlohmann::json& json, const std:
   if (reader.Has("detector")) {
     // Defaults are gigapose's own (one template scale), overridden by the given members.
     nlohmann::json detector = DefaultDetector().ToJson();
-    if (json.at("detector").is_object()) detector.update(json.at("detector"));
-    else detector = json.at("detector");
+    if (json.at("detector").is_object()) {
+      detector.update(json.at("detector"));
+    } else {
+      detector = json.at("detector");  // not an object: FromJson says so, naming the key
+    }
     options.detector = LineModDetectorOptions::FromJson(detector, source + ": detector");
   }
   reader.ReadOptions("template_bank", options.template_bank);
@@ -235,10 +238,10 @@ TrackResult GigaPoseTracker::Track(const Frame& frame) {
   result.cam_from_obj = last_;
   result.state = TrackState::kTracking;
   result.score = best.rank.score;
-  result.signals.update({{"source", best.source},
+  result.signals = {{"source", best.source},
                     {"detections", found.size()},
                     {"candidates", candidates.size()},
-                    {"detection_score", found.empty() ? 0.0 : found.front().score}});
+                    {"detection_score", found.empty() ? 0.0 : found.front().score}};
   return result;
 }
 

@@ -178,6 +178,14 @@ void RGBTrackTracker::Keep(const Frame& frame, const Candidate& candidate, bool 
   result.score = candidate.rank.score;
 }
 
+bool RGBTrackTracker::RestartBoxTracker(const Frame& frame, const cv::Rect& box, TrackResult& result) {
+  if ((box & cv::Rect(cv::Point(0, 0), frame.rgb.size())).empty()) return false;
+  const TimingClock::time_point start = TimingClock::now();
+  box_tracker_.Init(frame.rgb, box);
+  Charge(result.module_ms, "box_tracker", start);
+  return true;
+}
+
 TrackResult RGBTrackTracker::Track(const Frame& frame) {
   ++frame_index_;
   TrackResult result;
@@ -224,11 +232,7 @@ TrackResult RGBTrackTracker::Track(const Frame& frame) {
     Keep(frame, *best, !good_, result);
     return result;
   }
-  if (best->rank.score >= options_.box_reset_score &&
-      !(best->silhouette_box & cv::Rect(cv::Point(0, 0), frame.rgb.size())).empty()) {
-    start = TimingClock::now();
-    box_tracker_.Init(frame.rgb, best->silhouette_box);
-    Charge(result.module_ms, "box_tracker", start);
+  if (best->rank.score >= options_.box_reset_score && RestartBoxTracker(frame, best->silhouette_box, result)) {
     result.signals["box_reset"] = true;
     Keep(frame, *best, !good_, result);
     return result;
@@ -278,12 +282,9 @@ TrackResult RGBTrackTracker::Redetect(const Frame& frame, const Rigid3d& predict
     candidate.source = "detect";
     if (!best || candidate.rank.score > best->rank.score) best = std::move(candidate);
   }
+  // Re-found: the box tracker restarts on the pose's silhouette.
   if (best && best->iou >= options_.min_box_iou && best->rank.score >= options_.reinit_min_score &&
-      !(best->silhouette_box & cv::Rect(cv::Point(0, 0), image)).empty()) {
-    // Re-found: the box tracker restarts on the pose's silhouette.
-    start = TimingClock::now();
-    box_tracker_.Init(frame.rgb, best->silhouette_box);
-    Charge(result.module_ms, "box_tracker", start);
+      RestartBoxTracker(frame, best->silhouette_box, result)) {
     lost_frames_ = 0;
     coast_.reset();
     result.signals["redetected"] = true;

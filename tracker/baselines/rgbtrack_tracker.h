@@ -80,6 +80,9 @@ class RGBTrackTracker : public Tracker {
   /// A pose kept: the filter, the box tracker's box offset, the appearance and views updated.
   void Keep(const Frame& frame, const Candidate& candidate, bool reinitialised, TrackResult& result);
   TrackResult Redetect(const Frame& frame, const Rigid3d& predicted, TrackResult result);
+  /// Restarts the box tracker on `box` (timed into `result`); false, and nothing done, when the
+  /// box lies wholly outside the image.
+  bool RestartBoxTracker(const Frame& frame, const cv::Rect& box, TrackResult& result);
 
   RGBTrackOptions options_;
   double diameter_;
