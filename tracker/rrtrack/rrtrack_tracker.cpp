@@ -140,6 +140,9 @@ void RRTrackOptions::Check(const std::string& source) const {
     throw InputError(source, "confirm_translation_diameters", "expected > 0");
   }
   if (!(confirm_rotation_deg > 0.0)) throw InputError(source, "confirm_rotation_deg", "expected > 0");
+  if (!(floor_loss_below_score > 0.0 && floor_loss_below_score <= 1.0)) {
+    throw InputError(source, "floor_loss_below_score", "expected a number in (0, 1] (1: the floor alone)");
+  }
   if (bank_write_interval < 1) throw InputError(source, "bank_write_interval", "expected >= 1");
   if (similarity_probe_interval < 1) throw InputError(source, "similarity_probe_interval", "expected >= 1");
 }
@@ -212,6 +215,7 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"accept_min_identity", accept_min_identity},
           {"confirm_translation_diameters", confirm_translation_diameters},
           {"confirm_rotation_deg", confirm_rotation_deg},
+          {"floor_loss_below_score", floor_loss_below_score},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
 }
@@ -303,6 +307,7 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("accept_min_identity", options.accept_min_identity);
   reader.Read("confirm_translation_diameters", options.confirm_translation_diameters);
   reader.Read("confirm_rotation_deg", options.confirm_rotation_deg);
+  reader.Read("floor_loss_below_score", options.floor_loss_below_score);
   reader.Read("bank_write_interval", options.bank_write_interval);
   reader.Read("similarity_probe_interval", options.similarity_probe_interval);
   options.Check(source);
@@ -580,8 +585,9 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
 
   // Loss and stagnation (Eq. 8-9), and the ranker's verdict (not in the paper).
   const bool implausible = rank.score < options_.lost_below_score;
-  const bool lost = p < Threshold(precision_, options_.precision_floor) ||
-                    observed.area < options_.lost_min_area_px || implausible;
+  const double tau_floor = Threshold(precision_, options_.precision_floor);
+  const bool below_floor = p < tau_floor && rank.score < options_.floor_loss_below_score;
+  const bool lost = below_floor || observed.area < options_.lost_min_area_px || implausible;
   bool stagnant = false;
   if (static_cast<int>(history_.size()) > options_.stagnation_window) {
     const Rigid3d& old = history_[history_.size() - 1 - options_.stagnation_window];
@@ -643,6 +649,13 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
                          {"lost", lost},
                          {"loss_pending", loss_pending},
                          {"implausible", implausible},
+                         {"below_floor", p < tau_floor},
+                         {"rank", {{"depth_inliers", rank.depth_inliers},
+                                   {"free_space", rank.free_space},
+                                   {"silhouette", rank.silhouette},
+                                   {"color", rank.color},
+                                   {"visible_share", rank.visible_share},
+                                   {"compared_pixels", rank.compared_pixels}}},
                          {"stagnant", stagnant},
                          {"converged", best.refined.converged},
                          {"refinement_rejected", refinement_rejected},

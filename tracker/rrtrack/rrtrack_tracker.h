@@ -82,6 +82,12 @@ struct RRTrackOptions {
   /// frames (not in the paper: docs/tracker.md, step 5 of local tracking). The frames before
   /// keep their pose and write no memory. 1: at once. Chosen on the dev preset.
   int loss_confirm_frames = 2;
+  /// The precision floor's loss verdict (Eq. 8) holds only while the ranker scores the pose
+  /// below this: a pose the ranker still finds plausible, under a mask that grew onto its
+  /// surroundings, is kept (not in the paper: docs/tracker.md, step 5 of local tracking).
+  /// 1: the paper's rule, the floor alone. Chosen on the dev preset among 0.1, 0.2, 0.3, 0.5
+  /// and 0.7.
+  double floor_loss_below_score = 0.3;
   int stagnation_window = 5;        ///< W_stag, frames
   double stagnation_rotation_deg = 2.0;        ///< theta_th
   double stagnation_translation_diameters = 0.03;  ///< d_th, in object diameters

@@ -210,20 +210,26 @@ TEST_CASE("rrtrack's identity cue is high for the target's own colours and its b
                     Catch::Contains("accept_min_identity"));
 }
 
-TEST_CASE("rrtrack declares a pose lost when the ranker scores it below lost_below_score", "[rrtrack]") {
+/// rrtrack under `config` initialised on slow motion, its first tracked frame and that frame's
+/// true pose (the loss rules' tests).
+std::pair<TrackResult, Rigid3d> FirstTrackedFrame(const nlohmann::json& config) {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const Sequence sequence = VanishAndReappear(asset, 2, 0, 0);
   const ObjectModel object{asset.mesh, asset.info, asset.name};
   const testing::TestView& first = sequence.views.front();
+  const TrackerFactory factory(config, "test");
+  std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+  return {tracker->Track(sequence.views[1].frame), sequence.views[1].cam_from_obj};
+}
+
+TEST_CASE("rrtrack declares a pose lost when the ranker scores it below lost_below_score", "[rrtrack]") {
   // The default bound lets the correct poses of slow motion through (the test above); a bound
   // above any score the ranker gives declares the first frame lost, and says why.
   for (const double bound : {0.0, 0.999999}) {
     nlohmann::json config = SmallConfig("rrtrack");
     config["lost_below_score"] = bound;
     config["loss_confirm_frames"] = 1;  // at once (the next test: after several frames)
-    const TrackerFactory factory(config, "test");
-    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
-    const TrackResult result = tracker->Track(sequence.views[1].frame);
+    const TrackResult result = FirstTrackedFrame(config).first;
     INFO("bound " << bound << " score " << result.score << " signals " << result.signals.dump());
     CHECK(result.signals.at("implausible").get<bool>() == (bound > 0.0));
     CHECK((result.state == TrackState::kLost) == (bound > 0.0));
@@ -256,6 +262,27 @@ TEST_CASE("rrtrack declares a loss verdict only after loss_confirm_frames consec
   }
   CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"loss_confirm_frames", 0}}, "config.json"),
                     Catch::Contains("loss_confirm_frames"));
+}
+
+TEST_CASE("rrtrack keeps a pose below the precision floor while the ranker vouches for it", "[rrtrack]") {
+  // A floor no mask reaches (the statistics never warm up) puts every frame below it; the
+  // paper's rule (bound 1) declares the loss, the ranker's vouching (bound 0.3) keeps the pose.
+  for (const double bound : {1.0, 0.3}) {
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["precision_floor"] = {{"default_value", 0.999}, {"max_value", 0.999}};
+    config["statistics_warmup"] = 1000;
+    config["loss_confirm_frames"] = 1;
+    config["floor_loss_below_score"] = bound;
+    const auto [result, truth] = FirstTrackedFrame(config);
+    INFO("bound " << bound << " score " << result.score << " signals " << result.signals.dump());
+    REQUIRE(result.cam_from_obj.has_value());
+    CHECK((result.cam_from_obj->translation - truth.translation).norm() < 0.005);
+    CHECK(result.signals.at("below_floor").get<bool>());
+    CHECK(result.score >= 0.3);
+    CHECK((result.state == TrackState::kLost) == (bound == 1.0));
+  }
+  CHECK_THROWS_WITH(RRTrackOptions::FromJson({{"floor_loss_below_score", 0.0}}, "config.json"),
+                    Catch::Contains("floor_loss_below_score"));
 }
 
 TEST_CASE("rrtrack without recovery never leaves local tracking", "[rrtrack]") {
