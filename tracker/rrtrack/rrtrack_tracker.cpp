@@ -225,31 +225,19 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   const JsonReader reader(json, source);
   reader.ExpectObject();
   reader.RejectKeysNotIn(options.ToJson());
-  auto part = [&](const char* key) { return json.at(key); };
-  auto where = [&](const char* key) { return source + ": " + key; };
-  if (reader.Has("viewpoint_model")) {
-    options.viewpoint_model = ViewpointModelOptions::FromJson(part("viewpoint_model"), where("viewpoint_model"));
-  }
-  if (reader.Has("refiner")) options.refiner = PoseRefinerOptions::FromJson(part("refiner"), where("refiner"));
-  if (reader.Has("mask_renderer")) {
-    options.mask_renderer = MaskRendererOptions::FromJson(part("mask_renderer"), where("mask_renderer"));
-  }
-  if (reader.Has("ranker")) options.ranker = RankerOptions::FromJson(part("ranker"), where("ranker"));
+  reader.ReadOptions("viewpoint_model", options.viewpoint_model);
+  reader.ReadOptions("refiner", options.refiner);
+  reader.ReadOptions("mask_renderer", options.mask_renderer);
+  reader.ReadOptions("ranker", options.ranker);
   if (reader.Has("backbone")) options.backbone = reader["backbone"].String();
-  if (reader.Has("box_tracker")) options.box_tracker = BoxTrackerOptions::FromJson(part("box_tracker"), where("box_tracker"));
-  if (reader.Has("segmenter")) {
-    options.segmenter = ColorDepthSegmenterOptions::FromJson(part("segmenter"), where("segmenter"));
-  }
-  if (reader.Has("template_bank")) {
-    options.template_bank = TemplateBankOptions::FromJson(part("template_bank"), where("template_bank"));
-  }
-  if (reader.Has("detector")) options.detector = LineModDetectorOptions::FromJson(part("detector"), where("detector"));
-  if (reader.Has("depth_proposals")) {
-    options.depth_proposals = DepthProposalOptions::FromJson(part("depth_proposals"), where("depth_proposals"));
-  }
-  if (reader.Has("flow")) options.flow = MaskFlowOptions::FromJson(part("flow"), where("flow"));
+  reader.ReadOptions("box_tracker", options.box_tracker);
+  reader.ReadOptions("segmenter", options.segmenter);
+  reader.ReadOptions("template_bank", options.template_bank);
+  reader.ReadOptions("detector", options.detector);
+  reader.ReadOptions("depth_proposals", options.depth_proposals);
+  reader.ReadOptions("flow", options.flow);
   auto rule = [&](const char* key, ThresholdRule& value) {
-    if (reader.Has(key)) value = ThresholdRule::FromJson(part(key), where(key), value);
+    if (reader.Has(key)) value = ThresholdRule::FromJson(json.at(key), source + ": " + key, value);
   };
   reader.Read("use_recovery", options.use_recovery);
   reader.Read("use_memory_gates", options.use_memory_gates);

@@ -1,6 +1,7 @@
 #include "tracker/rrtrack/rrtrack_tracker.h"
 
 #include <catch2/catch.hpp>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 
 #include "dataset/core/random.h"
@@ -20,11 +21,14 @@ using testing::AddS;
 using testing::Sequence;
 using testing::VanishAndReappear;
 
-TEST_CASE("rrtrack follows slow motion with high mask agreement", "[rrtrack]") {
+/// Tracks `frames` frames of slow motion with rrtrack under `config`; every frame must keep a
+/// pose within 5 mm in a tracking state with P > 0.8, then passes `check`.
+void FollowSlowMotion(const nlohmann::json& config, int frames,
+                      const std::function<void(const TrackResult&)>& check) {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
-  const Sequence sequence = VanishAndReappear(asset, 12, 0, 0);
+  const Sequence sequence = VanishAndReappear(asset, frames, 0, 0);
   const ObjectModel object{asset.mesh, asset.info, asset.name};
-  const TrackerFactory factory(SmallConfig("rrtrack"), "test");
+  const TrackerFactory factory(config, "test");
   const testing::TestView& first = sequence.views.front();
   std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
   CHECK(tracker->name() == "rrtrack");
@@ -35,29 +39,21 @@ TEST_CASE("rrtrack follows slow motion with high mask agreement", "[rrtrack]") {
     CHECK((result.state == TrackState::kTracking || result.state == TrackState::kCorrecting));
     CHECK((result.cam_from_obj->translation - sequence.views[i].cam_from_obj.translation).norm() < 0.005);
     CHECK(result.signals.at("P").get<double>() > 0.8);
-    CHECK(result.signals.at("S").get<double>() > 0.8);
-    CHECK(result.module_ms.count("segment") == 1);
+    check(result);
   }
 }
 
+TEST_CASE("rrtrack follows slow motion with high mask agreement", "[rrtrack]") {
+  FollowSlowMotion(SmallConfig("rrtrack"), 12, [](const TrackResult& result) {
+    CHECK(result.signals.at("S").get<double>() > 0.8);
+    CHECK(result.module_ms.count("segment") == 1);
+  });
+}
+
 TEST_CASE("rrtrack with the box backbone follows slow motion, its box tracker timed", "[rrtrack]") {
-  const testing::TestAsset asset = testing::ProceduralAssets()[3];
-  const Sequence sequence = VanishAndReappear(asset, 10, 0, 0);
-  const ObjectModel object{asset.mesh, asset.info, asset.name};
   nlohmann::json config = SmallConfig("rrtrack");
   config["backbone"] = "box";
-  const TrackerFactory factory(config, "test");
-  const testing::TestView& first = sequence.views.front();
-  std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
-  for (size_t i = 1; i < sequence.views.size(); ++i) {
-    const TrackResult result = tracker->Track(sequence.views[i].frame);
-    INFO("frame " << i << " signals " << result.signals.dump());
-    REQUIRE(result.cam_from_obj.has_value());
-    CHECK((result.state == TrackState::kTracking || result.state == TrackState::kCorrecting));
-    CHECK((result.cam_from_obj->translation - sequence.views[i].cam_from_obj.translation).norm() < 0.005);
-    CHECK(result.signals.at("P").get<double>() > 0.8);
-    CHECK(result.module_ms.count("box_tracker") == 1);
-  }
+  FollowSlowMotion(config, 10, [](const TrackResult& result) { CHECK(result.module_ms.count("box_tracker") == 1); });
 }
 
 TEST_CASE("rrtrack reports the loss and recovers after the object comes back, poseonly does not",
