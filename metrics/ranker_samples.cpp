@@ -69,6 +69,7 @@ std::vector<RankerSample> LabelRankerSamples(const GroundTruth& truth, const std
         const nlohmann::json& features = hypothesis.at("features");
         RankerSample sample;
         sample.scene_id = episode.scene_id;
+        sample.family = episode.family;
         sample.episode_id = episode.info.episode_id;
         sample.im_id = frame.im_id;
         sample.features = {Number(features, "depth_inliers", "features", source, result),

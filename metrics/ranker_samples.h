@@ -17,6 +17,7 @@ namespace rrbench::metrics {
 /// docs/episode_format.md) with its ground-truth label.
 struct RankerSample {
   int scene_id = 0;
+  std::string family;  ///< the scene's family (benchmark.json), for scores per family
   int episode_id = 0;
   int im_id = 0;
   /// The ranker's cues as logged: depth_inliers, free_space, silhouette, color.

@@ -2,6 +2,9 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 #include <memory>
 
 #include "dataset/core/atomic_file.h"
@@ -43,15 +46,49 @@ std::string CsvNumber(double value) {
 /// The labelled hypotheses as CSV, one row each, in LabelRankerSamples' order.
 void WriteSamples(const std::string& path, const std::vector<metrics::RankerSample>& samples) {
   std::ostringstream csv;
-  csv << "scene_id,episode_id,im_id,source,P,S,depth_inliers,free_space,silhouette,color,logged_score,accepted,correct\n";
+  csv << "scene_id,episode_id,im_id,source,P,S,depth_inliers,free_space,silhouette,color,logged_score,accepted,correct,"
+         "family\n";
   for (const metrics::RankerSample& sample : samples) {
     csv << sample.scene_id << ',' << sample.episode_id << ',' << sample.im_id << ',' << sample.source << ','
         << CsvNumber(sample.precision) << ',' << CsvNumber(sample.support);
     for (double feature : sample.features) csv << ',' << CsvNumber(feature);
     csv << ',' << CsvNumber(sample.logged_score) << ',' << (sample.accepted ? 1 : 0) << ',' << (sample.correct ? 1 : 0)
-        << '\n';
+        << ',' << sample.family << '\n';
   }
   WriteFileAtomically(path, csv.str());
+}
+
+/// ROC AUC per family of the samples, in `families`' order (families without samples left out):
+/// of each ranker's score and of each cue alone (free_space negated: fewer violations rank first).
+/// A pooled AUC hides how well the cues separate within a family, where acceptance decides.
+nlohmann::ordered_json AucByFamily(const std::vector<metrics::RankerSample>& samples,
+                                   const std::vector<std::string>& families,
+                                   const std::vector<std::pair<std::string, RankerOptions>>& rankers) {
+  static const char* kCues[] = {"depth_inliers", "free_space", "silhouette", "color"};
+  nlohmann::ordered_json by_family = nlohmann::ordered_json::object();
+  for (const std::string& family : families) {
+    std::vector<bool> labels;
+    std::vector<std::vector<double>> cues(4);
+    std::vector<double> logged;
+    std::vector<std::vector<double>> scores(rankers.size());
+    for (const metrics::RankerSample& sample : samples) {
+      if (sample.family != family) continue;
+      labels.push_back(sample.correct);
+      logged.push_back(sample.logged_score);
+      for (size_t c = 0; c < 4; ++c) cues[c].push_back(c == 1 ? -sample.features[c] : sample.features[c]);
+      for (size_t r = 0; r < rankers.size(); ++r) scores[r].push_back(RankerScore(rankers[r].second, sample.features));
+    }
+    if (labels.empty()) continue;
+    size_t positives = 0;
+    for (bool label : labels) positives += label;
+    const auto number = [](double value) { return std::isnan(value) ? nlohmann::ordered_json() : nlohmann::ordered_json(value); };
+    nlohmann::ordered_json entry = {{"samples", labels.size()}, {"correct", positives}};
+    for (size_t r = 0; r < rankers.size(); ++r) entry[rankers[r].first] = number(metrics::RocAuc(scores[r], labels));
+    entry["logged_score"] = number(metrics::RocAuc(logged, labels));
+    for (size_t c = 0; c < 4; ++c) entry["cues"][kCues[c]] = number(metrics::RocAuc(cues[c], labels));
+    by_family[family] = entry;
+  }
+  return by_family;
 }
 
 }  // namespace
@@ -93,7 +130,9 @@ void AddFitCommand(CLI::App& app, Action& run) {
       "Labels every ranked hypothesis of the results' recovery logs by its refined pose's ADD-S\n"
       "against the ground truth, fits cv::ml::LogisticRegression to the ranker's cues, writes the\n"
       "weights as ranker options to OUT and prints the ROC AUC of the fitted and of the base weights:\n"
-      "on all samples, and two-fold across scenes (fit on odd scene ids, score even ones, and back).\n"
+      "on all samples, per family (with each cue's own, free_space negated: a pooled AUC hides how\n"
+      "well the cues separate within a family), and two-fold across scenes (fit on odd scene ids,\n"
+      "score even ones, and back).\n"
       "With --evaluate FILE nothing is fitted or written: FILE's weights and the base weights are\n"
       "scored on these results (a ranker fitted on the dev preset, judged on the full preset).\n"
       "--samples FILE writes the labelled hypotheses (for choosing acceptance rules on dev).\n"
@@ -146,7 +185,8 @@ void AddFitCommand(CLI::App& app, Action& run) {
             {"roc_auc_all",
              {{"evaluated", auc(all, judged)},
               {"base", auc(all, base)},
-              {"logged_score", metrics::RocAuc(all.logged, all.correct)}}}};
+              {"logged_score", metrics::RocAuc(all.logged, all.correct)}}},
+            {"roc_auc_by_family", AucByFamily(samples, truth.families, {{"evaluated", judged}, {"base", base}})}};
         std::cout << report.dump(2) << '\n';
         return 0;
       }
@@ -183,6 +223,7 @@ void AddFitCommand(CLI::App& app, Action& run) {
           {"roc_auc_all",
            {{"fitted", auc(all, fitted)}, {"base", auc(all, base)},
             {"logged_score", metrics::RocAuc(all.logged, all.correct)}}}};
+      report["roc_auc_by_family"] = AucByFamily(samples, truth.families, {{"fitted", fitted}, {"base", base}});
       if (cross_valid) {
         report["roc_auc_two_fold_by_scene"] = {{"fitted", metrics::RocAuc(cross_scores, cross_labels)},
                                                {"base", metrics::RocAuc(cross_base, cross_labels)}};

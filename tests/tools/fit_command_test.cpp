@@ -87,6 +87,15 @@ TEST_CASE("rrbench fit ranker fits weights that rank correct hypotheses first, a
   CHECK(report.at("roc_auc_all").at("fitted").get<double>() == Approx(1.0));
   // The strong cues of the correct hypotheses must get positive weights.
   CHECK(report.at("fitted").at("weight_silhouette").get<double>() > 0.0);
+  // Per family: the tiny benchmark's one family holds every sample. Its correct hypotheses have
+  // the higher silhouette and the fewer free-space violations, and the colour does not separate.
+  const nlohmann::json& tiny = report.at("roc_auc_by_family").at("tiny");
+  CHECK(tiny.at("samples") == 16);
+  CHECK(tiny.at("correct") == 8);
+  CHECK(tiny.at("fitted").get<double>() == Approx(1.0));
+  CHECK(tiny.at("cues").at("silhouette").get<double>() == Approx(1.0));
+  CHECK(tiny.at("cues").at("free_space").get<double>() == Approx(1.0));
+  CHECK(tiny.at("cues").at("color").get<double>() == Approx(0.5));
   REQUIRE(fs::exists(fitted));
   // Same input, same weights.
   const std::string first = ReadJsonFile(fitted).dump();
@@ -103,6 +112,7 @@ TEST_CASE("rrbench fit ranker fits weights that rank correct hypotheses first, a
   const nlohmann::json judged = nlohmann::json::parse(evaluation.out);
   CHECK(judged.at("samples") == 16);
   CHECK(judged.at("roc_auc_all").at("evaluated").get<double>() == Approx(0.0));
+  CHECK(judged.at("roc_auc_by_family").at("tiny").at("evaluated").get<double>() == Approx(0.0));
   CHECK(judged.at("evaluated_weights") == report.at("fitted"));
   CHECK(judged.contains("fitted") == false);
   // Weights that point the other way rank every pair of the fitting data wrong, while the base

@@ -140,6 +140,10 @@ void RRTrackOptions::Check(const std::string& source) const {
     throw InputError(source, "confirm_translation_diameters", "expected > 0");
   }
   if (!(confirm_rotation_deg > 0.0)) throw InputError(source, "confirm_rotation_deg", "expected > 0");
+  if (turn_hypotheses < 0) throw InputError(source, "turn_hypotheses", "expected >= 0 (0: off)");
+  if (!(turn_extent_tolerance >= 0.0 && turn_extent_tolerance < 1.0)) {
+    throw InputError(source, "turn_extent_tolerance", "expected a relative difference in [0, 1)");
+  }
   if (!(floor_loss_below_score > 0.0 && floor_loss_below_score <= 1.0)) {
     throw InputError(source, "floor_loss_below_score", "expected a number in (0, 1] (1: the floor alone)");
   }
@@ -215,6 +219,8 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"accept_min_identity", accept_min_identity},
           {"confirm_translation_diameters", confirm_translation_diameters},
           {"confirm_rotation_deg", confirm_rotation_deg},
+          {"turn_hypotheses", turn_hypotheses},
+          {"turn_extent_tolerance", turn_extent_tolerance},
           {"floor_loss_below_score", floor_loss_below_score},
           {"bank_write_interval", bank_write_interval},
           {"similarity_probe_interval", similarity_probe_interval}};
@@ -295,6 +301,8 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("accept_min_identity", options.accept_min_identity);
   reader.Read("confirm_translation_diameters", options.confirm_translation_diameters);
   reader.Read("confirm_rotation_deg", options.confirm_rotation_deg);
+  reader.Read("turn_hypotheses", options.turn_hypotheses);
+  reader.Read("turn_extent_tolerance", options.turn_extent_tolerance);
   reader.Read("floor_loss_below_score", options.floor_loss_below_score);
   reader.Read("bank_write_interval", options.bank_write_interval);
   reader.Read("similarity_probe_interval", options.similarity_probe_interval);
@@ -331,6 +339,19 @@ RRTrackTracker::RRTrackTracker(const ObjectModel& object, const TrackerInit& ini
   }
   refiner_.InitializeAppearance(init.frame, init.visible_mask);
   identity_ = HueSaturationHistogram(init.frame.rgb, init.visible_mask);
+  if (options_.turn_hypotheses > 0) {
+    const ModelInfo box = object.info.size.isZero() ? ComputeModelInfo(object.mesh) : object.info;
+    box_center_in_obj_ = box.min + 0.5 * box.size;
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d unit = Eigen::Vector3d::Unit(axis);
+      const double a = box.size[(axis + 1) % 3], b = box.size[(axis + 2) % 3];
+      if (std::abs(a - b) <= options_.turn_extent_tolerance * std::max(a, b)) {
+        for (const double quarters : {1.0, 2.0, 3.0}) {
+          turns_.push_back(Eigen::AngleAxisd(0.5 * M_PI * quarters, unit).toRotationMatrix());
+        }
+      }
+    }
+  }
   const Eigen::Vector3d view_in_obj = ViewDirectionInObj(init.cam_from_obj, center_in_obj_);
   segmenter_ = std::make_unique<ColorDepthSegmenter>(init.frame, init.visible_mask, view_in_obj,
                                                      diameter_, options.segmenter);
@@ -665,10 +686,11 @@ struct RRTrackTracker::RecoveryAttempt {
     RankScore rank;
     Rigid3d initial;
     int region = -1;
-    const char* source = "";  ///< "local", "offline", "online" or "fallback"
+    const char* source = "";  ///< "local", "detect", "depth", "offline", "online", "fallback" or "turned"
     double similarity = -2.0;
     bool diverged = false;    ///< refinement ran off; not ranked, never accepted
     double identity = 0.0;    ///< the identity cue (RRTrackOptions::accept_min_identity)
+    Segmentation mask;        ///< the mask it was compared with (shares the region's pixels)
   };
   Segmentation local;
   std::vector<Segmentation> masks;  ///< the segmenter's whole-frame candidates
@@ -723,21 +745,67 @@ void RRTrackTracker::Consider(const Frame& frame, const Rigid3d& initial, const 
   // has diverged; it must not win by a lucky overlap.
   const double moved = (tried.evaluated.refined.cam_from_obj.translation - initial.translation).norm();
   tried.diverged = std::string(source) != "local" && moved > options_.max_recovery_shift_diameters * diameter_;
-  if (!tried.diverged) {
-    const TimingClock::time_point start = TimingClock::now();
-    tried.rank = ranker_.Score(frame, tried.evaluated.render, refiner_.histograms(), mask.mask);
-    Charge(result.module_ms, "rank", start);
-    ++attempt.ranked;
-    const TimingClock::time_point identity_start = TimingClock::now();
-    const cv::Rect crop = RenderCrop(tried.evaluated.render, frame.rgb.size());
-    if (!crop.empty()) {
-      cv::Mat silhouette(crop.size(), CV_8U, cv::Scalar(0));
-      UpsampleOnto(tried.evaluated.render, crop, silhouette);
-      tried.identity = identity_.Similarity(HueSaturationHistogram(frame.rgb(crop), silhouette));
-    }
-    Charge(result.module_ms, "identity", identity_start);
-  }
+  tried.mask = mask;
   attempt.hypotheses.push_back(std::move(tried));
+  if (!attempt.hypotheses.back().diverged) RankLast(frame, mask, attempt, result);
+}
+
+void RRTrackTracker::RankLast(const Frame& frame, const Segmentation& mask, RecoveryAttempt& attempt,
+                              TrackResult& result) {
+  RecoveryAttempt::Tried& tried = attempt.hypotheses.back();
+  const TimingClock::time_point start = TimingClock::now();
+  tried.rank = ranker_.Score(frame, tried.evaluated.render, refiner_.histograms(), mask.mask);
+  Charge(result.module_ms, "rank", start);
+  ++attempt.ranked;
+  const TimingClock::time_point identity_start = TimingClock::now();
+  const cv::Rect crop = RenderCrop(tried.evaluated.render, frame.rgb.size());
+  if (!crop.empty()) {
+    cv::Mat silhouette(crop.size(), CV_8U, cv::Scalar(0));
+    UpsampleOnto(tried.evaluated.render, crop, silhouette);
+    tried.identity = identity_.Similarity(HueSaturationHistogram(frame.rgb(crop), silhouette));
+  }
+  Charge(result.module_ms, "identity", identity_start);
+}
+
+// Turned hypotheses: a refined pose of a near-symmetric shape fits the depth and the silhouette as
+// well turned by the symmetry, so the refiner cannot choose among the turns; the ranker's colour
+// cue can. Each turn is rendered and ranked against its parent's mask, unrefined.
+void RRTrackTracker::TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
+  if (options_.turn_hypotheses <= 0 || turns_.empty()) return;
+  std::vector<int> parents;
+  for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
+    if (!attempt.hypotheses[i].diverged) parents.push_back(static_cast<int>(i));
+  }
+  const size_t count = std::min(parents.size(), static_cast<size_t>(options_.turn_hypotheses));
+  std::partial_sort(parents.begin(), parents.begin() + count, parents.end(), [&](int a, int b) {
+    const double sa = attempt.hypotheses[a].rank.score, sb = attempt.hypotheses[b].rank.score;
+    return sa > sb || (sa == sb && a < b);
+  });
+  parents.resize(count);
+  for (int parent : parents) {
+    // Copies: push_back below moves the hypotheses.
+    const RefineResult refined = attempt.hypotheses[parent].evaluated.refined;
+    const Segmentation mask = attempt.hypotheses[parent].mask;
+    const int region = attempt.hypotheses[parent].region;
+    const Rigid3d& pose = refined.cam_from_obj;
+    const Eigen::Vector3d centre_in_cam = pose.rotation * box_center_in_obj_ + pose.translation;
+    for (const Eigen::Matrix3d& turn : turns_) {
+      RecoveryAttempt::Tried tried;
+      tried.initial = pose;
+      tried.evaluated.refined = refined;
+      const Eigen::Matrix3d rotation = pose.rotation * turn;
+      tried.evaluated.refined.cam_from_obj = Rigid3d(rotation, centre_in_cam - rotation * box_center_in_obj_);
+      const TimingClock::time_point start = TimingClock::now();
+      tried.evaluated.render = mask_renderer_.Render(tried.evaluated.refined.cam_from_obj, frame.intrinsics);
+      Charge(result.module_ms, "mask_render", start);
+      tried.evaluated.agreement = Agreement(mask, tried.evaluated.render);
+      tried.region = region;
+      tried.source = "turned";
+      tried.mask = mask;
+      attempt.hypotheses.push_back(std::move(tried));
+      RankLast(frame, mask, attempt, result);
+    }
+  }
 }
 
 // The local hypothesis: the mask propagated around the last pose before the loss, and that pose
@@ -1108,6 +1176,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
       TryRetrievalHypotheses(frame, region, attempt, result);
     }
   }
+  TryTurnedHypotheses(frame, attempt, result);
   int accepted = Accept(attempt, tau_track, rho_accept);
   // A detection becomes the pose at once on strong evidence, otherwise once confirm_frames
   // consecutive frames accept agreeing poses; until then the frame reports no pose.

@@ -171,6 +171,15 @@ struct RRTrackOptions {
   double accept_min_identity = 0.6;
   double confirm_translation_diameters = 0.5;
   double confirm_rotation_deg = 30.0;
+  /// Turned hypotheses (not in the paper: docs/tracker.md, "Turned hypotheses"): the best
+  /// turn_hypotheses ranked recovery hypotheses are also ranked, unrefined and against the same
+  /// mask, turned about the centre of the model's bounding box by 90, 180 and 270 degrees about
+  /// each box axis whose two other extents agree within turn_extent_tolerance (a relative
+  /// difference: a square section, such as a quadcopter's or a can's). Geometry alone cannot tell these turns
+  /// apart (the refiner converges on any of them); the colour cue can. 0: off. Chosen on the dev
+  /// preset among 0, 2 and 4.
+  int turn_hypotheses = 2;
+  double turn_extent_tolerance = 0.1;
   int bank_write_interval = 10;     ///< frames between online anchors
   int similarity_probe_interval = 10;  ///< frames between retrieval-similarity samples
 
@@ -236,6 +245,10 @@ class RRTrackTracker : public Tracker {
   /// Refines, renders and ranks one hypothesis against the region it came from.
   void Consider(const Frame& frame, const Rigid3d& initial, const Segmentation& mask, int region,
                 const char* source, double similarity, RecoveryAttempt& attempt, TrackResult& result);
+  /// Ranks attempt.hypotheses.back() against `mask`: the ranker's cues and the identity cue.
+  void RankLast(const Frame& frame, const Segmentation& mask, RecoveryAttempt& attempt, TrackResult& result);
+  /// The best turn_hypotheses ranked hypotheses turned by the model's near-symmetries (turns_).
+  void TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// The index of the accepted hypothesis (Eq. 12 and our additions), -1 when none passes.
   int Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept) const;
   nlohmann::json RecoveryLog(const RecoveryAttempt& attempt, int accepted) const;
@@ -286,6 +299,10 @@ class RRTrackTracker : public Tracker {
   /// The weak candidate of the last recovering frame and the consecutive frames that agreed.
   std::optional<Rigid3d> weak_pending_;
   int weak_frames_ = 0;
+  /// The model's near-symmetric turns (obj_from_obj rotations about box_center_in_obj_) and the
+  /// centre of its bounding box (RRTrackOptions::turn_hypotheses).
+  std::vector<Eigen::Matrix3d> turns_;
+  Eigen::Vector3d box_center_in_obj_ = Eigen::Vector3d::Zero();
   /// The target's colours in the first frame (the identity cue's reference).
   HueSaturationHistogram identity_;
   /// A detection recovery waiting for confirmation: its pose and the frames that agreed.

@@ -4,6 +4,7 @@
 #include <functional>
 #include <opencv2/imgproc.hpp>
 
+#include "dataset/core/input_error.h"
 #include "dataset/core/random.h"
 #include "dataset/core/surface_sampling.h"
 #include "tracker/synthetic_scene.h"
@@ -140,6 +141,61 @@ TEST_CASE("rrtrack's detector and depth proposals find the object where it reapp
     INFO("accepted from a region of source " << accepted_source);
     CHECK(accepted_source == search);
   }
+}
+
+/// A logged pose, [rotation vector, translation in metres], as a rigid transform.
+Rigid3d LoggedPose(const nlohmann::json& logged) {
+  const Eigen::Vector3d rotation_vector(logged[0].get<double>(), logged[1].get<double>(), logged[2].get<double>());
+  const double angle = rotation_vector.norm();
+  const Eigen::Matrix3d rotation =
+      angle > 0.0 ? Eigen::AngleAxisd(angle, rotation_vector / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  return Rigid3d(rotation, Eigen::Vector3d(logged[3].get<double>(), logged[4].get<double>(), logged[5].get<double>()));
+}
+
+TEST_CASE("rrtrack turns its best recovery hypotheses about a square section's axis, and only there", "[rrtrack]") {
+  // The cylinder's section across z is square (0.07 x 0.07); the textured box has no two equal extents.
+  for (const int index : {1, 3}) {
+    const testing::TestAsset asset = testing::ProceduralAssets()[index];
+    INFO(asset.name);
+    const Sequence sequence = VanishAndReappear(asset, 8, 3, 3, 0.0, Eigen::Vector3d(0.09, -0.04, 0.5));
+    const ObjectModel object{asset.mesh, asset.info, asset.name};
+    const testing::TestView& first = sequence.views.front();
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["turn_hypotheses"] = 1;
+    const TrackerFactory factory(config, "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    const Eigen::Vector3d centre_in_obj = asset.info.min + 0.5 * asset.info.size;
+    int recovering = 0, turned = 0;
+    for (size_t i = 1; i < sequence.views.size(); ++i) {
+      const TrackResult result = tracker->Track(sequence.views[i].frame);
+      if (!result.signals.contains("recovery")) continue;
+      const nlohmann::json& hypotheses = result.signals["recovery"]["hypotheses"];
+      int ranked = 0, in_frame = 0;
+      for (const nlohmann::json& hypothesis : hypotheses) ranked += !hypothesis["diverged"].get<bool>();
+      for (const nlohmann::json& hypothesis : hypotheses) {
+        if (hypothesis["source"] != "turned") continue;
+        ++in_frame;
+        // A quarter, half or three-quarter turn about the model's z through its box centre.
+        const Rigid3d parent = LoggedPose(hypothesis["initial"]), turn = LoggedPose(hypothesis["refined"]);
+        const Eigen::Matrix3d relative = parent.rotation.transpose() * turn.rotation;
+        CHECK((relative * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() < 1e-3);
+        const double angle = std::atan2(relative(1, 0), relative(0, 0)) * 180.0 / M_PI;
+        const double quarters = std::abs(angle) / 90.0;
+        CHECK(std::abs(quarters - std::round(quarters)) < 1e-3);
+        CHECK(std::round(quarters) >= 1.0);
+        CHECK((parent * centre_in_obj - turn * centre_in_obj).norm() < 1e-4);
+      }
+      if (ranked > in_frame) {
+        ++recovering;
+        CHECK(in_frame == (index == 1 ? 3 : 0));
+      }
+      turned += in_frame;
+    }
+    CHECK(recovering > 0);
+    CHECK((turned > 0) == (index == 1));
+  }
+  CHECK_THROWS_AS(RRTrackOptions::FromJson({{"turn_hypotheses", -1}}, "cfg.json"), InputError);
+  CHECK_THROWS_AS(RRTrackOptions::FromJson({{"turn_extent_tolerance", 1.0}}, "cfg.json"), InputError);
 }
 
 TEST_CASE("rrtrack accepts a weak recovery candidate only once weak_confirm_frames frames agree on it", "[rrtrack]") {
