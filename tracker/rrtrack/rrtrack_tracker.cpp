@@ -47,6 +47,19 @@ void CheckRule(const ThresholdRule& rule, const std::string& source, const char*
   rule.Check(source + ": " + name);
 }
 
+/// The ranker's cues as the logs carry them (a tracking frame's signals.rank, a recovery
+/// hypothesis' features; docs/episode_format.md), each number passed through `number`.
+nlohmann::json RankCuesLog(const RankScore& rank, double (*number)(double)) {
+  return {{"depth_inliers", number(rank.depth_inliers)},
+          {"free_space", number(rank.free_space)},
+          {"silhouette", number(rank.silhouette)},
+          {"color", number(rank.color)},
+          {"visible_share", number(rank.visible_share)},
+          {"compared_pixels", rank.compared_pixels}};
+}
+
+double AsIs(double value) { return value; }
+
 }  // namespace
 
 /// A refined pose with its rendered silhouette and how well it explains an observation.
@@ -595,8 +608,8 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
   // Loss and stagnation (Eq. 8-9), and the ranker's verdict (not in the paper).
   const bool implausible = rank.score < options_.lost_below_score;
   const double tau_floor = Threshold(precision_, options_.precision_floor);
-  const bool below_floor = p < tau_floor && rank.score < options_.floor_loss_below_score;
-  const bool lost = below_floor || observed.area < options_.lost_min_area_px || implausible;
+  const bool floor_verdict = p < tau_floor && rank.score < options_.floor_loss_below_score;
+  const bool lost = floor_verdict || observed.area < options_.lost_min_area_px || implausible;
   bool stagnant = false;
   if (static_cast<int>(history_.size()) > options_.stagnation_window) {
     const Rigid3d& old = history_[history_.size() - 1 - options_.stagnation_window];
@@ -659,12 +672,7 @@ TrackResult RRTrackTracker::TrackLocally(const Frame& frame) {
                          {"loss_pending", loss_pending},
                          {"implausible", implausible},
                          {"below_floor", p < tau_floor},
-                         {"rank", {{"depth_inliers", rank.depth_inliers},
-                                   {"free_space", rank.free_space},
-                                   {"silhouette", rank.silhouette},
-                                   {"color", rank.color},
-                                   {"visible_share", rank.visible_share},
-                                   {"compared_pixels", rank.compared_pixels}}},
+                         {"rank", RankCuesLog(rank, AsIs)},
                          {"stagnant", stagnant},
                          {"converged", best.refined.converged},
                          {"refinement_rejected", refinement_rejected},
@@ -747,14 +755,13 @@ void RRTrackTracker::Consider(const Frame& frame, const Rigid3d& initial, const 
   tried.diverged = std::string(source) != "local" && moved > options_.max_recovery_shift_diameters * diameter_;
   tried.mask = mask;
   attempt.hypotheses.push_back(std::move(tried));
-  if (!attempt.hypotheses.back().diverged) RankLast(frame, mask, attempt, result);
+  if (!attempt.hypotheses.back().diverged) RankLast(frame, attempt, result);
 }
 
-void RRTrackTracker::RankLast(const Frame& frame, const Segmentation& mask, RecoveryAttempt& attempt,
-                              TrackResult& result) {
+void RRTrackTracker::RankLast(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
   RecoveryAttempt::Tried& tried = attempt.hypotheses.back();
   const TimingClock::time_point start = TimingClock::now();
-  tried.rank = ranker_.Score(frame, tried.evaluated.render, refiner_.histograms(), mask.mask);
+  tried.rank = ranker_.Score(frame, tried.evaluated.render, refiner_.histograms(), tried.mask.mask);
   Charge(result.module_ms, "rank", start);
   ++attempt.ranked;
   const TimingClock::time_point identity_start = TimingClock::now();
@@ -803,7 +810,7 @@ void RRTrackTracker::TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& at
       tried.source = "turned";
       tried.mask = mask;
       attempt.hypotheses.push_back(std::move(tried));
-      RankLast(frame, mask, attempt, result);
+      RankLast(frame, attempt, result);
     }
   }
 }
@@ -958,12 +965,7 @@ nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int a
     if (!tried.diverged) {
       entry["score"] = Rounded(tried.rank.score);
       entry["identity"] = Rounded(tried.identity);
-      entry["features"] = {{"depth_inliers", Rounded(tried.rank.depth_inliers)},
-                           {"free_space", Rounded(tried.rank.free_space)},
-                           {"silhouette", Rounded(tried.rank.silhouette)},
-                           {"color", Rounded(tried.rank.color)},
-                           {"visible_share", Rounded(tried.rank.visible_share)},
-                           {"compared_pixels", tried.rank.compared_pixels}};
+      entry["features"] = RankCuesLog(tried.rank, Rounded);
     }
     hypotheses.push_back(entry);
   }

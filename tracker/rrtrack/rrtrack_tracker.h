@@ -245,8 +245,8 @@ class RRTrackTracker : public Tracker {
   /// Refines, renders and ranks one hypothesis against the region it came from.
   void Consider(const Frame& frame, const Rigid3d& initial, const Segmentation& mask, int region,
                 const char* source, double similarity, RecoveryAttempt& attempt, TrackResult& result);
-  /// Ranks attempt.hypotheses.back() against `mask`: the ranker's cues and the identity cue.
-  void RankLast(const Frame& frame, const Segmentation& mask, RecoveryAttempt& attempt, TrackResult& result);
+  /// Ranks attempt.hypotheses.back() against its mask: the ranker's cues and the identity cue.
+  void RankLast(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// The best turn_hypotheses ranked hypotheses turned by the model's near-symmetries (turns_).
   void TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// The index of the accepted hypothesis (Eq. 12 and our additions), -1 when none passes.
