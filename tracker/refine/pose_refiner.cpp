@@ -10,6 +10,7 @@
 #include "dataset/core/input_error.h"
 #include "dataset/core/json_io.h"
 #include "tracker/core/module_timing.h"
+#include "tracker/refine/closest_point_search.h"
 #include "tracker/refine/refiner_residuals.h"
 
 namespace rrbench {
@@ -43,7 +44,7 @@ double OcclusionMargin(const PoseRefinerOptions& options, double z) {
 }
 
 /// Samples each side of a projection in the depth term's closest-point window (15 x 15 at most).
-constexpr int kMaxDepthSteps = 7;
+constexpr int kMaxDepthSteps = (kMaxDepthWindowSide - 1) / 2;
 
 int RoundToPixel(double coordinate) { return static_cast<int>(std::floor(coordinate + 0.5)); }
 
@@ -169,15 +170,14 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
     const double radius_px = window * k.fx / point_in_cam.z();
     const int steps = std::clamp(static_cast<int>(window / options.depth_stride), 0, kMaxDepthSteps);
     const double stride_px = steps > 0 ? std::max(1.0, radius_px / steps) : 1.0;
-    double best_distance = window * window;
-    Eigen::Vector3d best;
-    bool found = false;
     // The window's columns and rows inside the image, in scan order (ties go to the first).
     std::array<int, 2 * kMaxDepthSteps + 1> columns, rows;
-    int column_count = 0, row_count = 0;
+    int column_count = 0, row_count = 0, centre_column = 0, centre_row = 0;
     for (int d = -steps; d <= steps; ++d) {
       const int x = RoundToPixel(cx + d * stride_px), y = RoundToPixel(cy + d * stride_px);
+      if (d == 0) centre_column = column_count;
       if (x >= 0 && x < depth.cols) columns[column_count++] = x;
+      if (d == 0) centre_row = row_count;
       if (y >= 0 && y < depth.rows) rows[row_count++] = y;
     }
     if (projective) {
@@ -208,33 +208,10 @@ int FindDepthCorrespondences(const Frame& frame, const Rigid3d& pose, const Mode
                          k.BackProject(Eigen::Vector2d(best_x, best_y), best_z), sensor_sigma});
       continue;
     }
-    for (int r = 0; r < row_count; ++r) {
-      const int y = rows[r];
-      const float* depth_row = depth.ptr<float>(y);
-      for (int c = 0; c < column_count; ++c) {
-        const int x = columns[c];
-        const double z = depth_row[x];
-        if (z <= 0.0) continue;
-        // Squared distance, its terms tested as they come: a sum of non-negative terms rounds to
-        // no less than any of them, so a sample is skipped only when the whole sum could not win
-        // (the chosen point is the same; most samples are background at another range).
-        const double oz = z - point_in_cam.z();
-        const double oz2 = oz * oz;
-        if (oz2 >= best_distance) continue;
-        const double ox = (x - k.cx) * z / k.fx - point_in_cam.x();
-        const double oxz2 = ox * ox + oz2;
-        if (oxz2 >= best_distance) continue;
-        const double oy = (y - k.cy) * z / k.fy - point_in_cam.y();
-        const double distance = ox * ox + oy * oy + oz2;
-        if (distance < best_distance) {
-          best_distance = distance;
-          best = k.BackProject(Eigen::Vector2d(x, y), z);
-          found = true;
-        }
-      }
-    }
-    if (!found) continue;
-    points->push_back({view.surface_points[i], view.surface_normals[i], best, sensor_sigma});
+    const DepthWindowGrid grid{rows.data(), row_count, centre_row, columns.data(), column_count, centre_column};
+    const std::optional<Eigen::Vector3d> closest = ClosestObservedPoint(depth, k, point_in_cam, window, grid);
+    if (!closest) continue;
+    points->push_back({view.surface_points[i], view.surface_normals[i], *closest, sensor_sigma});
   }
   return points_in_view;
 }
@@ -492,7 +469,8 @@ void PoseRefiner::UpdateAppearance(const Frame& frame, const Rigid3d& cam_from_o
   histograms_.Update(frame.rgb, foreground, background, options_.histogram_rate);
 }
 
-RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_from_obj) const {
+RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_from_obj,
+                                 const RefineSchedule& schedule) const {
   RefineResult result;
   result.cam_from_obj = initial_cam_from_obj;
   result.stage_ms = {{"view_lookup", 0.0}, {"correspondence_region", 0.0},
@@ -517,9 +495,13 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
   Rigid3d pose = initial_cam_from_obj;
   std::vector<LineCorrespondence> lines;
   std::vector<DepthCorrespondence> points;
-  const int total_iterations = levels + options_.max_final_iterations;
+  const int final_iterations = schedule.max_final_iterations < 0
+                                   ? options_.max_final_iterations
+                                   : std::min(schedule.max_final_iterations, options_.max_final_iterations);
+  const int first_level = schedule.finest_only ? levels - 1 : 0;
+  const int total_iterations = levels - first_level + final_iterations;
   for (int iteration = 0; iteration < total_iterations; ++iteration) {
-    const int level = std::min(iteration, levels - 1);
+    const int level = std::min(first_level + iteration, levels - 1);
     const Rigid3d pose_before = pose;
 
     TimingClock::time_point start = TimingClock::now();
@@ -565,7 +547,7 @@ RefineResult PoseRefiner::Refine(const Frame& frame, const Rigid3d& initial_cam_
     }
     pose.rotation = NearestRotation(pose.rotation);
     result.cam_from_obj = pose;
-    if (iteration >= levels - 1) {
+    if (level == levels - 1) {
       const double moved_rotation = RotationAngle(pose_before.rotation, pose.rotation);
       const double moved_translation = (pose.translation - pose_before.translation).norm();
       const bool pose_settled = moved_rotation < options_.converged_rotation &&

@@ -81,6 +81,17 @@ struct PoseRefinerOptions {
   static PoseRefinerOptions FromJson(const nlohmann::json& json, const std::string& source);
 };
 
+/// Which part of the refiner's coarse-to-fine schedule one Refine call runs. A refinement cut
+/// short (a cap on the final iterations) can be finished later by a finest-only call with the
+/// remaining iterations.
+struct RefineSchedule {
+  /// At most this many extra finest-level iterations, and never more than the options'
+  /// max_final_iterations. Negative: the options' own.
+  int max_final_iterations = -1;
+  /// Starts at the finest level instead of the coarsest.
+  bool finest_only = false;
+};
+
 /// What one refinement did.
 struct RefineResult {
   Rigid3d cam_from_obj;          ///< refined pose (the initial pose when nothing could be used)
@@ -117,8 +128,10 @@ class PoseRefiner {
   /// `cam_from_obj` (the finest scale), skipping lines whose centre is occluded in depth.
   void UpdateAppearance(const Frame& frame, const Rigid3d& cam_from_obj);
 
-  /// Refines `initial_cam_from_obj` (metres) against `frame`.
-  RefineResult Refine(const Frame& frame, const Rigid3d& initial_cam_from_obj) const;
+  /// Refines `initial_cam_from_obj` (metres) against `frame`, over the part of the
+  /// coarse-to-fine schedule that `schedule` names (by default the whole).
+  RefineResult Refine(const Frame& frame, const Rigid3d& initial_cam_from_obj,
+                      const RefineSchedule& schedule = {}) const;
 
   const PoseRefinerOptions& options() const { return options_; }
   const ColorHistograms& histograms() const { return histograms_; }

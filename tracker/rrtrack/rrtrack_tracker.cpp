@@ -131,6 +131,10 @@ void RRTrackOptions::Check(const std::string& source) const {
   if (!(max_recovery_shift_diameters > 0.0)) {
     throw InputError(source, "max_recovery_shift_diameters", "expected > 0");
   }
+  if (recovery_final_iterations < -1) {
+    throw InputError(source, "recovery_final_iterations", "expected >= 0 (-1: the refiner's max_final_iterations)");
+  }
+  if (finish_hypotheses < 0) throw InputError(source, "finish_hypotheses", "expected >= 0 (0: none)");
   if (log_recovery_hypotheses < 0) throw InputError(source, "log_recovery_hypotheses", "expected >= 0");
   if (detect_hypotheses < 1) throw InputError(source, "detect_hypotheses", "expected >= 1");
   if (depth_proposal_regions < 1) throw InputError(source, "depth_proposal_regions", "expected >= 1");
@@ -210,6 +214,8 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"search_candidates", search_candidates},
           {"fallback_k", fallback_k},
           {"max_recovery_shift_diameters", max_recovery_shift_diameters},
+          {"recovery_final_iterations", recovery_final_iterations},
+          {"finish_hypotheses", finish_hypotheses},
           {"local_hypothesis", local_hypothesis},
           {"refinement_tolerance", refinement_tolerance},
           {"accept_min_depth_inliers", accept_min_depth_inliers},
@@ -292,6 +298,8 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("search_candidates", options.search_candidates);
   reader.Read("fallback_k", options.fallback_k);
   reader.Read("max_recovery_shift_diameters", options.max_recovery_shift_diameters);
+  reader.Read("recovery_final_iterations", options.recovery_final_iterations);
+  reader.Read("finish_hypotheses", options.finish_hypotheses);
   reader.Read("local_hypothesis", options.local_hypothesis);
   reader.Read("refinement_tolerance", options.refinement_tolerance);
   reader.Read("accept_min_depth_inliers", options.accept_min_depth_inliers);
@@ -415,10 +423,11 @@ Rigid3d RRTrackTracker::Predict() const {
 
 RRTrackTracker::Hypothesis RRTrackTracker::Evaluate(const Frame& frame, const Rigid3d& initial,
                                                     const Segmentation& observed,
-                                                    std::map<std::string, double>& module_ms) {
+                                                    std::map<std::string, double>& module_ms,
+                                                    const RefineSchedule& schedule) {
   Hypothesis hypothesis;
   TimingClock::time_point start = TimingClock::now();
-  hypothesis.refined = refiner_.Refine(frame, initial);
+  hypothesis.refined = refiner_.Refine(frame, initial, schedule);
   Charge(module_ms, "refine", start);
   start = TimingClock::now();
   hypothesis.render = mask_renderer_.Render(hypothesis.refined.cam_from_obj, frame.intrinsics);
@@ -744,26 +753,38 @@ void RRTrackTracker::Consider(const Frame& frame, const Rigid3d& initial, const 
                               const char* source, double similarity, RecoveryAttempt& attempt,
                               TrackResult& result) {
   RecoveryAttempt::Tried tried;
-  tried.evaluated = Evaluate(frame, initial, mask, result.module_ms);
+  RefineSchedule schedule;
+  schedule.max_final_iterations = options_.recovery_final_iterations;
+  tried.evaluated = Evaluate(frame, initial, mask, result.module_ms, schedule);
   tried.initial = initial;
   tried.region = region;
   tried.source = source;
   tried.similarity = similarity;
-  // A retrieval hypothesis whose refinement ran far from where the observation put the object
-  // has diverged; it must not win by a lucky overlap.
-  const double moved = (tried.evaluated.refined.cam_from_obj.translation - initial.translation).norm();
-  tried.diverged = std::string(source) != "local" && moved > options_.max_recovery_shift_diameters * diameter_;
   tried.mask = mask;
   attempt.hypotheses.push_back(std::move(tried));
-  if (!attempt.hypotheses.back().diverged) RankLast(frame, attempt, result);
+  const int index = static_cast<int>(attempt.hypotheses.size()) - 1;
+  attempt.hypotheses[index].diverged = Diverged(attempt, index);
+  if (!attempt.hypotheses[index].diverged) RankLast(frame, attempt, result);
+}
+
+bool RRTrackTracker::Diverged(const RecoveryAttempt& attempt, int index) const {
+  // A retrieval hypothesis whose refinement ran far from where the observation put the object
+  // has diverged; it must not win by a lucky overlap.
+  const RecoveryAttempt::Tried& tried = attempt.hypotheses[index];
+  const double moved = (tried.evaluated.refined.cam_from_obj.translation - tried.initial.translation).norm();
+  return std::string(tried.source) != "local" && moved > options_.max_recovery_shift_diameters * diameter_;
 }
 
 void RRTrackTracker::RankLast(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
-  RecoveryAttempt::Tried& tried = attempt.hypotheses.back();
+  Rank(frame, attempt, static_cast<int>(attempt.hypotheses.size()) - 1, result);
+  ++attempt.ranked;
+}
+
+void RRTrackTracker::Rank(const Frame& frame, RecoveryAttempt& attempt, int index, TrackResult& result) {
+  RecoveryAttempt::Tried& tried = attempt.hypotheses[index];
   const TimingClock::time_point start = TimingClock::now();
   tried.rank = ranker_.Score(frame, tried.evaluated.render, refiner_.histograms(), tried.mask.mask);
   Charge(result.module_ms, "rank", start);
-  ++attempt.ranked;
   const TimingClock::time_point identity_start = TimingClock::now();
   const cv::Rect crop = RenderCrop(tried.evaluated.render, frame.rgb.size());
   if (!crop.empty()) {
@@ -774,22 +795,51 @@ void RRTrackTracker::RankLast(const Frame& frame, RecoveryAttempt& attempt, Trac
   Charge(result.module_ms, "identity", identity_start);
 }
 
+std::vector<int> RRTrackTracker::BestRanked(const RecoveryAttempt& attempt, int count) {
+  std::vector<int> ranked;
+  for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
+    if (!attempt.hypotheses[i].diverged) ranked.push_back(static_cast<int>(i));
+  }
+  const size_t best = std::min(ranked.size(), static_cast<size_t>(std::max(count, 0)));
+  std::partial_sort(ranked.begin(), ranked.begin() + best, ranked.end(), [&](int a, int b) {
+    const double sa = attempt.hypotheses[a].rank.score, sb = attempt.hypotheses[b].rank.score;
+    return sa > sb || (sa == sb && a < b);
+  });
+  ranked.resize(best);
+  return ranked;
+}
+
+// Finished hypotheses: every hypothesis was refined with recovery_final_iterations; the best
+// ranked get the rest of the refiner's finest-level iterations, from where they stopped, and
+// are ranked again against the same mask.
+void RRTrackTracker::FinishHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
+  const int full = refiner_.options().max_final_iterations;
+  const int cut = options_.recovery_final_iterations;
+  if (options_.finish_hypotheses <= 0 || cut < 0 || cut >= full) return;
+  RefineSchedule rest;
+  rest.finest_only = true;
+  rest.max_final_iterations = full - cut - 1;  // the finest-only call's first iteration is one
+  for (int index : BestRanked(attempt, options_.finish_hypotheses)) {
+    RecoveryAttempt::Tried& tried = attempt.hypotheses[index];
+    if (tried.evaluated.refined.converged) continue;
+    const int iterations = tried.evaluated.refined.iterations;
+    tried.evaluated = Evaluate(frame, tried.evaluated.refined.cam_from_obj, tried.mask, result.module_ms, rest);
+    tried.evaluated.refined.iterations += iterations;
+    tried.diverged = Diverged(attempt, index);
+    if (tried.diverged) {
+      --attempt.ranked;
+    } else {
+      Rank(frame, attempt, index, result);
+    }
+  }
+}
+
 // Turned hypotheses: a refined pose of a near-symmetric shape fits the depth and the silhouette as
 // well turned by the symmetry, so the refiner cannot choose among the turns; the ranker's colour
 // cue can. Each turn is rendered and ranked against its parent's mask, unrefined.
 void RRTrackTracker::TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result) {
   if (options_.turn_hypotheses <= 0 || turns_.empty()) return;
-  std::vector<int> parents;
-  for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
-    if (!attempt.hypotheses[i].diverged) parents.push_back(static_cast<int>(i));
-  }
-  const size_t count = std::min(parents.size(), static_cast<size_t>(options_.turn_hypotheses));
-  std::partial_sort(parents.begin(), parents.begin() + count, parents.end(), [&](int a, int b) {
-    const double sa = attempt.hypotheses[a].rank.score, sb = attempt.hypotheses[b].rank.score;
-    return sa > sb || (sa == sb && a < b);
-  });
-  parents.resize(count);
-  for (int parent : parents) {
+  for (int parent : BestRanked(attempt, options_.turn_hypotheses)) {
     // Copies: push_back below moves the hypotheses.
     const RefineResult refined = attempt.hypotheses[parent].evaluated.refined;
     const Segmentation mask = attempt.hypotheses[parent].mask;
@@ -958,6 +1008,7 @@ nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int a
                             {"similarity", SimilarityLog(tried.similarity)},
                             {"initial", PoseLog(tried.initial)},
                             {"refined", PoseLog(tried.evaluated.refined.cam_from_obj)},
+                            {"iterations", tried.evaluated.refined.iterations},
                             {"diverged", tried.diverged},
                             {"P", Rounded(tried.evaluated.agreement.precision)},
                             {"S", Rounded(tried.evaluated.agreement.support)},
@@ -1178,6 +1229,7 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
       TryRetrievalHypotheses(frame, region, attempt, result);
     }
   }
+  FinishHypotheses(frame, attempt, result);
   TryTurnedHypotheses(frame, attempt, result);
   int accepted = Accept(attempt, tau_track, rho_accept);
   // A detection becomes the pose at once on strong evidence, otherwise once confirm_frames

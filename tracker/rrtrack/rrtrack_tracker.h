@@ -108,6 +108,12 @@ struct RRTrackOptions {
   /// A recovery hypothesis whose refinement moved farther than this from its initial
   /// translation (in object diameters) is discarded as diverged.
   double max_recovery_shift_diameters = 1.0;
+  /// Coarse, then finished refinement of recovery hypotheses (docs/tracker.md, "Finished
+  /// hypotheses"): every hypothesis gets at most this many extra finest-level refiner
+  /// iterations (-1: the refiner's max_final_iterations), and the finish_hypotheses best ranked
+  /// of them the rest of the refiner's, from where they stopped, and are ranked again.
+  int recovery_final_iterations = -1;
+  int finish_hypotheses = 0;
   /// Recovery first re-tries the last pose before the loss against a mask propagated around
   /// it (not in the paper: docs/tracker.md).
   bool local_hypothesis = true;
@@ -247,6 +253,15 @@ class RRTrackTracker : public Tracker {
                 const char* source, double similarity, RecoveryAttempt& attempt, TrackResult& result);
   /// Ranks attempt.hypotheses.back() against its mask: the ranker's cues and the identity cue.
   void RankLast(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
+  /// The ranker's score and the identity cue of hypothesis `index`, against its own mask.
+  void Rank(const Frame& frame, RecoveryAttempt& attempt, int index, TrackResult& result);
+  /// Whether hypothesis `index`'s refinement ran farther from its initial pose than
+  /// max_recovery_shift_diameters (never for the local hypothesis).
+  bool Diverged(const RecoveryAttempt& attempt, int index) const;
+  /// The best-ranked `count` hypotheses that did not diverge, best first.
+  static std::vector<int> BestRanked(const RecoveryAttempt& attempt, int count);
+  /// The rest of the refiner's iterations for the finish_hypotheses best-ranked hypotheses.
+  void FinishHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// The best turn_hypotheses ranked hypotheses turned by the model's near-symmetries (turns_).
   void TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// The index of the accepted hypothesis (Eq. 12 and our additions), -1 when none passes.
@@ -255,7 +270,7 @@ class RRTrackTracker : public Tracker {
   Rigid3d Predict() const;
   /// Refines from `initial`, renders the result and compares it with `observed`.
   Hypothesis Evaluate(const Frame& frame, const Rigid3d& initial, const Segmentation& observed,
-                      std::map<std::string, double>& module_ms);
+                      std::map<std::string, double>& module_ms, const RefineSchedule& schedule = {});
   /// The translation-only proposal of Eq. (3)-(4) from the mask and the depth inside it.
   std::optional<Rigid3d> SnapProposal(const Frame& frame, const Segmentation& observed,
                                       const Rigid3d& previous) const;

@@ -214,6 +214,57 @@ TEST_CASE("PoseRefiner weighs far stereo depth by the sensor's noise at range", 
   }
 }
 
+// RefineSchedule (recovery's coarse, then finished hypotheses): a refinement cut short after c
+// final iterations and finished by a finest-only call with the rest ends on the very pose of the
+// whole schedule, and the cut one stops after the levels and c iterations.
+TEST_CASE("PoseRefiner's schedule cut short and finished ends where the whole schedule does", "[pose_refiner]") {
+  const TestAsset asset = testing::ProceduralAssets()[3];  // the textured box
+  const std::shared_ptr<const ViewpointModel> model = CoarseModel(asset);
+  testing::TestScene scene(asset);
+  const Intrinsics intrinsics = testing::TestIntrinsics();
+  SensorModel tof;
+  Rng rng(21);
+  PoseRefinerOptions options;
+  options.converged_rotation = 1e-15;  // every call runs its whole budget
+  options.converged_translation = 1e-15;
+  options.converged_region_px = 1e-15;
+  const int levels = static_cast<int>(options.region_scales.size());
+  int compared = 0;
+  for (int p = 0; p < 4; ++p) {
+    const Rigid3d truth = testing::RandomTestPose(rng);
+    const testing::TestView view = scene.Render(truth, intrinsics, tof, DeriveSeed(21, p));
+    PoseRefiner refiner(model, asset.info.diameter, options);
+    refiner.InitializeAppearance(view.frame, view.visible_mask);
+    const Rigid3d initial = testing::Perturb(truth, 10.0 * M_PI / 180.0, 0.02, rng);
+    const RefineResult whole = refiner.Refine(view.frame, initial);
+    if (whole.failure != "not converged") continue;  // converged or stopped early: nothing to finish
+    for (int cut = 0; cut < options.max_final_iterations; ++cut) {
+      RefineSchedule coarse;
+      coarse.max_final_iterations = cut;
+      const RefineResult first = refiner.Refine(view.frame, initial, coarse);
+      CHECK(first.iterations == levels + cut);
+      RefineSchedule rest;
+      rest.finest_only = true;
+      rest.max_final_iterations = options.max_final_iterations - cut - 1;
+      const RefineResult finished = refiner.Refine(view.frame, first.cam_from_obj, rest);
+      INFO("pose " << p << ", cut after " << cut << " final iterations");
+      CHECK(finished.iterations == options.max_final_iterations - cut);
+      CHECK((finished.cam_from_obj.translation - whole.cam_from_obj.translation).norm() < 1e-12);
+      CHECK((finished.cam_from_obj.rotation - whole.cam_from_obj.rotation).norm() < 1e-12);
+      ++compared;
+    }
+  }
+  CHECK(compared >= 8);
+  // A cap above the options' own changes nothing.
+  RefineSchedule above;
+  above.max_final_iterations = options.max_final_iterations + 5;
+  const Rigid3d truth = testing::RandomTestPose(rng);
+  const testing::TestView view = scene.Render(truth, intrinsics, tof, 99);
+  PoseRefiner refiner(model, asset.info.diameter, options);
+  refiner.InitializeAppearance(view.frame, view.visible_mask);
+  CHECK(refiner.Refine(view.frame, truth, above).iterations == refiner.Refine(view.frame, truth).iterations);
+}
+
 TEST_CASE("PoseRefiner without colour model or depth returns the initial pose flagged", "[pose_refiner]") {
   const TestAsset asset = testing::ProceduralAssets()[0];
   const std::shared_ptr<const ViewpointModel> model = CoarseModel(asset);

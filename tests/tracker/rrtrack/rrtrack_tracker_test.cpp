@@ -198,6 +198,46 @@ TEST_CASE("rrtrack turns its best recovery hypotheses about a square section's a
   CHECK_THROWS_AS(RRTrackOptions::FromJson({{"turn_extent_tolerance", 1.0}}, "cfg.json"), InputError);
 }
 
+TEST_CASE("rrtrack refines recovery hypotheses coarsely and finishes only the best ranked", "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];  // no turns
+  const Sequence sequence = VanishAndReappear(asset, 8, 3, 3, 0.0, Eigen::Vector3d(0.09, -0.04, 0.5));
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+  const PoseRefinerOptions refiner;
+  const int levels = static_cast<int>(refiner.region_scales.size()), full = refiner.max_final_iterations;
+  for (const int finish : {0, 2}) {
+    INFO("finish_hypotheses " << finish);
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["recovery_final_iterations"] = 1;
+    config["finish_hypotheses"] = finish;
+    // Every refinement runs its whole budget, so the iterations tell which were finished.
+    config["refiner"] = {{"converged_rotation", 1e-15}, {"converged_translation", 1e-15}, {"converged_region_px", 1e-15}};
+    const TrackerFactory factory(config, "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    int recovering = 0, finished = 0;
+    for (size_t i = 1; i < sequence.views.size(); ++i) {
+      const TrackResult result = tracker->Track(sequence.views[i].frame);
+      if (!result.signals.contains("recovery")) continue;
+      const nlohmann::json& recovery = result.signals["recovery"];
+      REQUIRE(recovery["hypotheses_tried"] == recovery["hypotheses"].size());
+      int in_frame = 0;
+      for (const nlohmann::json& hypothesis : recovery["hypotheses"]) {
+        const int iterations = hypothesis["iterations"];
+        INFO("frame " << i << ": " << hypothesis.dump());
+        CHECK(iterations <= levels + full);
+        in_frame += iterations > levels + 1;
+      }
+      CHECK(in_frame <= finish);
+      finished += in_frame;
+      ++recovering;
+    }
+    CHECK(recovering > 0);
+    CHECK((finished > 0) == (finish > 0));
+  }
+  CHECK_THROWS_AS(RRTrackOptions::FromJson({{"recovery_final_iterations", -2}}, "cfg.json"), InputError);
+  CHECK_THROWS_AS(RRTrackOptions::FromJson({{"finish_hypotheses", -1}}, "cfg.json"), InputError);
+}
+
 TEST_CASE("rrtrack accepts a weak recovery candidate only once weak_confirm_frames frames agree on it", "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const int before = 8, absent = 4, after = 8;
