@@ -67,6 +67,11 @@ std::vector<double> SmoothedStepForeground(const PoseRefinerOptions& options) {
 
 /// Region correspondences of the view's contour points at `pose` on pyramid `level`, appended to
 /// `lines`; returns the sum of |target offset| (pixels) over them.
+/// A segment's foreground probability from its pixels' summed log posteriors.
+double SegmentForeground(double log_foreground, double log_background) {
+  return 1.0 / (1.0 + std::exp(std::clamp(log_background - log_foreground, -50.0, 50.0)));
+}
+
 double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const ModelView& view, int scale,
                                  double sigma, const std::vector<double>& step_foreground,
                                  const PoseRefinerOptions& options, const ColorHistograms& histograms,
@@ -77,6 +82,10 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
   const int segments = function_length + distribution_length - 1;
   std::vector<double> segment_foreground(segments);
   std::vector<double> likelihood(distribution_length);
+  // With one pixel per segment, a segment's foreground probability depends on its colour bin
+  // alone: each bin's is computed once per call (NaN: not yet), by the same expression.
+  std::vector<double> bin_foreground;
+  if (scale == 1) bin_foreground.assign(histograms.bin_count(), std::numeric_limits<double>::quiet_NaN());
   double offset_sum = 0.0;
   const Eigen::Vector3d camera_in_obj = pose.Inverse().translation;
   for (size_t i = 0; i < view.contour_points.size(); ++i) {
@@ -92,7 +101,22 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
         ObservedDepth(frame.depth, RoundToPixel(center.x()), RoundToPixel(center.y()));
     if (observed > 0.0f && observed < point_in_cam.z() - OcclusionMargin(options, point_in_cam.z())) continue;
     bool inside = true;
-    for (int s = 0; s < segments && inside; ++s) {
+    if (scale == 1) {
+      for (int s = 0; s < segments; ++s) {
+        const Eigen::Vector2d p = center + (s - 0.5 * (segments - 1)) * normal;
+        const int x = RoundToPixel(p.x()), y = RoundToPixel(p.y());
+        if (x < 0 || y < 0 || x >= frame.rgb.cols || y >= frame.rgb.rows) {
+          inside = false;
+          break;
+        }
+        const cv::Vec3b& color = frame.rgb.at<cv::Vec3b>(y, x);
+        double& foreground = bin_foreground[histograms.Bin(color)];
+        if (std::isnan(foreground)) foreground = SegmentForeground(0.0 + histograms.LogForeground(color),
+                                                                   0.0 + histograms.LogBackground(color));
+        segment_foreground[s] = foreground;
+      }
+    }
+    for (int s = 0; s < segments && inside && scale != 1; ++s) {
       double log_f = 0.0, log_b = 0.0;
       const double segment_offset = (s - 0.5 * (segments - 1)) * scale;
       for (int m = 0; m < scale; ++m) {
@@ -106,7 +130,7 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
         log_f += histograms.LogForeground(color);
         log_b += histograms.LogBackground(color);
       }
-      segment_foreground[s] = 1.0 / (1.0 + std::exp(std::clamp(log_b - log_f, -50.0, 50.0)));
+      segment_foreground[s] = SegmentForeground(log_f, log_b);
     }
     if (!inside) continue;
     // Each factor lies in [0.5 - a, 0.5 + a] (a < 0.5), so the products of function_length
