@@ -65,13 +65,13 @@ std::vector<double> SmoothedStepForeground(const PoseRefinerOptions& options) {
   return step_foreground;
 }
 
-/// Region correspondences of the view's contour points at `pose` on pyramid `level`, appended to
-/// `lines`; returns the sum of |target offset| (pixels) over them.
 /// A segment's foreground probability from its pixels' summed log posteriors.
 double SegmentForeground(double log_foreground, double log_background) {
   return 1.0 / (1.0 + std::exp(std::clamp(log_background - log_foreground, -50.0, 50.0)));
 }
 
+/// Region correspondences of the view's contour points at `pose` on pyramid `level`, appended to
+/// `lines`; returns the sum of |target offset| (pixels) over them.
 double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const ModelView& view, int scale,
                                  double sigma, const std::vector<double>& step_foreground,
                                  const PoseRefinerOptions& options, const ColorHistograms& histograms,
@@ -101,23 +101,9 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
         ObservedDepth(frame.depth, RoundToPixel(center.x()), RoundToPixel(center.y()));
     if (observed > 0.0f && observed < point_in_cam.z() - OcclusionMargin(options, point_in_cam.z())) continue;
     bool inside = true;
-    if (scale == 1) {
-      for (int s = 0; s < segments; ++s) {
-        const Eigen::Vector2d p = center + (s - 0.5 * (segments - 1)) * normal;
-        const int x = RoundToPixel(p.x()), y = RoundToPixel(p.y());
-        if (x < 0 || y < 0 || x >= frame.rgb.cols || y >= frame.rgb.rows) {
-          inside = false;
-          break;
-        }
-        const cv::Vec3b& color = frame.rgb.at<cv::Vec3b>(y, x);
-        double& foreground = bin_foreground[histograms.Bin(color)];
-        if (std::isnan(foreground)) foreground = SegmentForeground(0.0 + histograms.LogForeground(color),
-                                                                   0.0 + histograms.LogBackground(color));
-        segment_foreground[s] = foreground;
-      }
-    }
-    for (int s = 0; s < segments && inside && scale != 1; ++s) {
+    for (int s = 0; s < segments && inside; ++s) {
       double log_f = 0.0, log_b = 0.0;
+      int bin = 0;
       const double segment_offset = (s - 0.5 * (segments - 1)) * scale;
       for (int m = 0; m < scale; ++m) {
         const Eigen::Vector2d p = center + (segment_offset + m - 0.5 * (scale - 1)) * normal;
@@ -127,10 +113,18 @@ double FindRegionCorrespondences(const Frame& frame, const Rigid3d& pose, const 
           break;
         }
         const cv::Vec3b& color = frame.rgb.at<cv::Vec3b>(y, x);
+        bin = histograms.Bin(color);
         log_f += histograms.LogForeground(color);
         log_b += histograms.LogBackground(color);
       }
-      segment_foreground[s] = SegmentForeground(log_f, log_b);
+      if (!inside) break;
+      if (scale == 1) {
+        double& memo = bin_foreground[bin];
+        if (std::isnan(memo)) memo = SegmentForeground(log_f, log_b);
+        segment_foreground[s] = memo;
+      } else {
+        segment_foreground[s] = SegmentForeground(log_f, log_b);
+      }
     }
     if (!inside) continue;
     // Each factor lies in [0.5 - a, 0.5 + a] (a < 0.5), so the products of function_length
