@@ -150,6 +150,13 @@ void RRTrackOptions::Check(const std::string& source) const {
     throw InputError(source, "weak_accept_min_score", "expected a number in [0, 1) (0: off)");
   }
   if (weak_confirm_frames < 2) throw InputError(source, "weak_confirm_frames", "expected >= 2");
+  if (consensus_supporters < 0) throw InputError(source, "consensus_supporters", "expected >= 0 (0: off)");
+  if (!(consensus_min_score >= 0.0 && consensus_min_score <= 1.0)) {
+    throw InputError(source, "consensus_min_score", "expected a number in [0, 1]");
+  }
+  if (!(consensus_min_identity >= 0.0 && consensus_min_identity <= 1.0)) {
+    throw InputError(source, "consensus_min_identity", "expected a number in [0, 1]");
+  }
   if (!(accept_min_identity >= 0.0 && accept_min_identity <= 1.0)) {
     throw InputError(source, "accept_min_identity", "expected a number in [0, 1] (0: off)");
   }
@@ -235,6 +242,9 @@ nlohmann::json RRTrackOptions::ToJson() const {
           {"confirm_frames", confirm_frames},
           {"weak_accept_min_score", weak_accept_min_score},
           {"weak_confirm_frames", weak_confirm_frames},
+          {"consensus_supporters", consensus_supporters},
+          {"consensus_min_score", consensus_min_score},
+          {"consensus_min_identity", consensus_min_identity},
           {"accept_min_identity", accept_min_identity},
           {"confirm_translation_diameters", confirm_translation_diameters},
           {"confirm_rotation_deg", confirm_rotation_deg},
@@ -319,6 +329,9 @@ RRTrackOptions RRTrackOptions::FromJson(const nlohmann::json& json, const std::s
   reader.Read("confirm_frames", options.confirm_frames);
   reader.Read("weak_accept_min_score", options.weak_accept_min_score);
   reader.Read("weak_confirm_frames", options.weak_confirm_frames);
+  reader.Read("consensus_supporters", options.consensus_supporters);
+  reader.Read("consensus_min_score", options.consensus_min_score);
+  reader.Read("consensus_min_identity", options.consensus_min_identity);
   reader.Read("accept_min_identity", options.accept_min_identity);
   reader.Read("confirm_translation_diameters", options.confirm_translation_diameters);
   reader.Read("confirm_rotation_deg", options.confirm_rotation_deg);
@@ -707,6 +720,7 @@ struct RRTrackTracker::RecoveryAttempt {
     double similarity = -2.0;
     bool diverged = false;    ///< refinement ran off; not ranked, never accepted
     double identity = 0.0;    ///< the identity cue (RRTrackOptions::accept_min_identity)
+    int supporters = 0;       ///< other hypotheses that agree with it after refinement
     Segmentation mask;        ///< the mask it was compared with (shares the region's pixels)
   };
   Segmentation local;
@@ -968,22 +982,45 @@ void RRTrackTracker::TryRetrievalHypotheses(const Frame& frame, const CandidateR
 // Acceptance (Eq. 12): the best-ranked hypothesis that explains its mask (P* > tau_track) and,
 // our additions, covers enough of it (S* > rho_accept: a pose whose render swallows the mask
 // has P* = 1) and agrees with the depth it covers (a pose fitted to a blob of the wall explains
-// the blob's outline, not its depth).
-int RRTrackTracker::Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept) const {
+// the blob's outline, not its depth). Or, with consensus acceptance, a hypothesis enough others
+// refined onto (RRTrackOptions::consensus_supporters), P* and depth waived; *by_consensus says
+// whether the accepted one passed only that way.
+int RRTrackTracker::Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept,
+                           bool* by_consensus) const {
   int accepted = -1;
+  bool consensus_accepted = false;
   for (size_t i = 0; i < attempt.hypotheses.size(); ++i) {
     const RecoveryAttempt::Tried& candidate = attempt.hypotheses[i];
     if (candidate.diverged) continue;
     const MaskAgreement& agreement = candidate.evaluated.agreement;
     const RankScore& rank = candidate.rank;
     const bool depth_agrees = rank.compared_pixels == 0 || rank.depth_inliers >= options_.accept_min_depth_inliers;
-    if (agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
-        rank.score >= options_.accept_min_score && candidate.identity >= options_.accept_min_identity &&
-        (accepted < 0 || rank.score > attempt.hypotheses[accepted].rank.score)) {
+    const bool normal = agreement.precision > tau_track && agreement.support > rho_accept && depth_agrees &&
+                        rank.score >= options_.accept_min_score && candidate.identity >= options_.accept_min_identity;
+    const bool consensus = options_.consensus_supporters > 0 && candidate.supporters >= options_.consensus_supporters &&
+                           agreement.support > rho_accept && rank.score >= options_.consensus_min_score &&
+                           candidate.identity >= options_.consensus_min_identity;
+    if ((normal || consensus) && (accepted < 0 || rank.score > attempt.hypotheses[accepted].rank.score)) {
       accepted = static_cast<int>(i);
+      consensus_accepted = !normal;
     }
   }
+  if (by_consensus) *by_consensus = consensus_accepted;
   return accepted;
+}
+
+// Each hypothesis' supporters: the others, not diverged, whose refined pose agrees with its own.
+void RRTrackTracker::CountSupporters(RecoveryAttempt& attempt) const {
+  for (RecoveryAttempt::Tried& tried : attempt.hypotheses) {
+    tried.supporters = 0;
+    if (tried.diverged) continue;
+    for (const RecoveryAttempt::Tried& other : attempt.hypotheses) {
+      if (&other != &tried && !other.diverged &&
+          PosesAgree(tried.evaluated.refined.cam_from_obj, other.evaluated.refined.cam_from_obj, options_, diameter_)) {
+        ++tried.supporters;
+      }
+    }
+  }
 }
 
 nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int accepted) const {
@@ -1013,6 +1050,7 @@ nlohmann::json RRTrackTracker::RecoveryLog(const RecoveryAttempt& attempt, int a
                             {"P", Rounded(tried.evaluated.agreement.precision)},
                             {"S", Rounded(tried.evaluated.agreement.support)},
                             {"accepted", i == accepted}};
+    if (options_.consensus_supporters > 0) entry["supporters"] = tried.supporters;
     if (!tried.diverged) {
       entry["score"] = Rounded(tried.rank.score);
       entry["identity"] = Rounded(tried.identity);
@@ -1231,14 +1269,18 @@ TrackResult RRTrackTracker::Recover(const Frame& frame) {
   }
   FinishHypotheses(frame, attempt, result);
   TryTurnedHypotheses(frame, attempt, result);
-  int accepted = Accept(attempt, tau_track, rho_accept);
-  // A detection becomes the pose at once on strong evidence, otherwise once confirm_frames
-  // consecutive frames accept agreeing poses; until then the frame reports no pose.
+  if (options_.consensus_supporters > 0) CountSupporters(attempt);
+  bool by_consensus = false;
+  int accepted = Accept(attempt, tau_track, rho_accept, &by_consensus);
+  if (by_consensus) result.signals["consensus"] = true;
+  // A detection becomes the pose at once on strong evidence (or by consensus), otherwise once
+  // confirm_frames consecutive frames accept agreeing poses; until then the frame reports no pose.
   if (accepted >= 0 && (detector_used || depth_used) && std::string(attempt.hypotheses[accepted].source) != "local") {
     const RecoveryAttempt::Tried& tried = attempt.hypotheses[accepted];
-    const bool strong = tried.evaluated.agreement.precision > tau_track + options_.strong_margin &&
-                        tried.evaluated.agreement.support > rho_accept + options_.strong_margin &&
-                        tried.rank.compared_pixels > 0 && tried.rank.depth_inliers >= options_.strong_depth_inliers;
+    const bool strong = by_consensus ||
+                        (tried.evaluated.agreement.precision > tau_track + options_.strong_margin &&
+                         tried.evaluated.agreement.support > rho_accept + options_.strong_margin &&
+                         tried.rank.compared_pixels > 0 && tried.rank.depth_inliers >= options_.strong_depth_inliers);
     const Rigid3d& pose = tried.evaluated.refined.cam_from_obj;
     const bool agrees = pending_ && PosesAgree(pose, *pending_, options_, diameter_);
     pending_frames_ = agrees ? pending_frames_ + 1 : 1;

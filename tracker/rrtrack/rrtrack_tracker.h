@@ -170,6 +170,16 @@ struct RRTrackOptions {
   /// Chosen on the dev preset.
   double weak_accept_min_score = 0.3;
   int weak_confirm_frames = 2;
+  /// Consensus acceptance (not in the paper; docs/tracker.md, "Consensus"): a recovery
+  /// hypothesis that at least consensus_supporters others (of other starts: the local pose,
+  /// detections, depth proposals, retrieval, turns) agree with after refinement, within
+  /// confirm_translation_diameters and confirm_rotation_deg, is accepted at once when its score
+  /// is at least consensus_min_score, S* > rho_accept and its identity cue at least
+  /// consensus_min_identity; the precision bound and the depth-inlier bound are waived.
+  /// 0: off.
+  int consensus_supporters = 3;
+  double consensus_min_score = 0.3;
+  double consensus_min_identity = 0.8;
   /// A recovery (normal or weak) also needs the identity cue at least this: the Bhattacharyya
   /// similarity of the hue-saturation histogram under the hypothesis' silhouette to that of the
   /// target in the first frame (not in the paper: docs/tracker.md, "Confirmation"). 0: off.
@@ -265,7 +275,9 @@ class RRTrackTracker : public Tracker {
   /// The best turn_hypotheses ranked hypotheses turned by the model's near-symmetries (turns_).
   void TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// The index of the accepted hypothesis (Eq. 12 and our additions), -1 when none passes.
-  int Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept) const;
+  int Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept, bool* by_consensus = nullptr) const;
+  /// Sets each hypothesis' supporters (RRTrackOptions::consensus_supporters).
+  void CountSupporters(RecoveryAttempt& attempt) const;
   nlohmann::json RecoveryLog(const RecoveryAttempt& attempt, int accepted) const;
   Rigid3d Predict() const;
   /// Refines from `initial`, renders the result and compares it with `observed`.

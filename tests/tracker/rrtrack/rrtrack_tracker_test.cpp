@@ -244,11 +244,13 @@ TEST_CASE("rrtrack accepts a weak recovery candidate only once weak_confirm_fram
   const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0, Eigen::Vector3d(0.09, -0.04, 0.5));
   const ObjectModel object{asset.mesh, asset.info, asset.name};
   const testing::TestView& first = sequence.views.front();
-  // No hypothesis reaches the acceptance score, so only the weak path can recover.
+  // No hypothesis reaches the acceptance score and consensus is off, so only the weak path can
+  // recover.
   for (const double weak_score : {0.0, 0.01}) {
     INFO("weak_accept_min_score " << weak_score);
     nlohmann::json config = SmallConfig("rrtrack");
     config["accept_min_score"] = 0.999999;
+    config["consensus_supporters"] = 0;
     config["weak_accept_min_score"] = weak_score;
     config["weak_confirm_frames"] = 3;
     const TrackerFactory factory(config, "test");
@@ -272,6 +274,52 @@ TEST_CASE("rrtrack accepts a weak recovery candidate only once weak_confirm_fram
   }
 }
 
+TEST_CASE("rrtrack accepts a recovery hypothesis by consensus only when enough others refine onto its pose",
+          "[rrtrack]") {
+  const testing::TestAsset asset = testing::ProceduralAssets()[3];
+  const int before = 8, absent = 4, after = 8;
+  const Sequence sequence = VanishAndReappear(asset, before, absent, after, 0.0, Eigen::Vector3d(0.09, -0.04, 0.5));
+  const ObjectModel object{asset.mesh, asset.info, asset.name};
+  const testing::TestView& first = sequence.views.front();
+  // No hypothesis reaches the acceptance score and the weak path is off: only consensus recovers.
+  for (const int supporters : {0, 2, 1000}) {
+    INFO("consensus_supporters " << supporters);
+    nlohmann::json config = SmallConfig("rrtrack");
+    config["accept_min_score"] = 0.999999;
+    config["weak_accept_min_score"] = 0.0;
+    config["consensus_supporters"] = supporters;
+    config["consensus_min_score"] = 0.01;
+    const TrackerFactory factory(config, "test");
+    std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
+    int recovered_at = -1, logged_supporters = 0;
+    for (size_t i = 1; i < sequence.views.size() && recovered_at < 0; ++i) {
+      const TrackResult result = tracker->Track(sequence.views[i].frame);
+      if (!result.signals.contains("recovery")) continue;
+      for (const nlohmann::json& hypothesis : result.signals["recovery"]["hypotheses"]) {
+        CHECK(hypothesis.contains("supporters") == (supporters > 0));
+        logged_supporters += hypothesis.value("supporters", 0);
+        if (!hypothesis["accepted"]) continue;
+        INFO("frame " << i << ": " << hypothesis.dump());
+        CHECK(hypothesis["supporters"].get<int>() >= supporters);
+      }
+      if (result.state != TrackState::kRecovering || !result.signals.at("accepted").get<bool>()) continue;
+      recovered_at = static_cast<int>(i);
+      INFO("signals " << result.signals.dump());
+      CHECK(result.signals.value("consensus", false));
+      REQUIRE(result.cam_from_obj.has_value());
+      CHECK((result.cam_from_obj->translation - sequence.views[i].cam_from_obj.translation).norm() < 0.01);
+    }
+    if (supporters == 2) {
+      CHECK(logged_supporters > 0);
+      CHECK(recovered_at > before);
+    } else {
+      CHECK(recovered_at == -1);
+    }
+  }
+  CHECK_THROWS_AS(RRTrackOptions::FromJson({{"consensus_supporters", -1}}, "cfg.json"), InputError);
+  CHECK_THROWS_AS(RRTrackOptions::FromJson({{"consensus_min_score", 1.5}}, "cfg.json"), InputError);
+}
+
 TEST_CASE("rrtrack's identity cue is high for the target's own colours and its bound gates recovery", "[rrtrack]") {
   const testing::TestAsset asset = testing::ProceduralAssets()[3];
   const int before = 8, absent = 4, after = 6;
@@ -282,6 +330,7 @@ TEST_CASE("rrtrack's identity cue is high for the target's own colours and its b
     INFO("accept_min_identity " << bound);
     nlohmann::json config = SmallConfig("rrtrack");
     config["accept_min_identity"] = bound;
+    config["consensus_min_identity"] = bound;  // consensus has its own bound
     const TrackerFactory factory(config, "test");
     std::unique_ptr<Tracker> tracker = factory.Make(object, {first.frame, first.cam_from_obj, first.visible_mask});
     double accepted_identity = -1.0;
