@@ -1005,7 +1005,7 @@ int RRTrackTracker::Accept(const RecoveryAttempt& attempt, double tau_track, dou
       consensus_accepted = !normal;
     }
   }
-  if (by_consensus) *by_consensus = consensus_accepted;
+  *by_consensus = consensus_accepted;
   return accepted;
 }
 

@@ -274,8 +274,9 @@ class RRTrackTracker : public Tracker {
   void FinishHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
   /// The best turn_hypotheses ranked hypotheses turned by the model's near-symmetries (turns_).
   void TryTurnedHypotheses(const Frame& frame, RecoveryAttempt& attempt, TrackResult& result);
-  /// The index of the accepted hypothesis (Eq. 12 and our additions), -1 when none passes.
-  int Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept, bool* by_consensus = nullptr) const;
+  /// The index of the accepted hypothesis (Eq. 12 and our additions), -1 when none passes;
+  /// *by_consensus: it passed by consensus alone.
+  int Accept(const RecoveryAttempt& attempt, double tau_track, double rho_accept, bool* by_consensus) const;
   /// Sets each hypothesis' supporters (RRTrackOptions::consensus_supporters).
   void CountSupporters(RecoveryAttempt& attempt) const;
   nlohmann::json RecoveryLog(const RecoveryAttempt& attempt, int accepted) const;
